@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages spatialpin builds against. Idempotent: when
+# everything is present it prints nothing and touches nothing.
+set -euo pipefail
+
+packages=(
+  cmake ninja-build pkg-config g++ make libeigen3-dev
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  libopencv-videoio-dev libopencv-photo-dev libopencv-dnn-dev
+  libompl-dev libboost-filesystem-dev libcgal-dev
+  libcurl4-openssl-dev nlohmann-json3-dev libcpp-httplib-dev
+  libcli11-dev libspdlog-dev libtinygltf-dev libstb-dev libassimp-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "spatialpin: installing ${#missing[@]} missing Debian packages: ${missing[*]}"
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "spatialpin: run as root or install sudo to install: ${missing[*]}" >&2; exit 1; }
+  sudo="sudo"
+fi
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "spatialpin: packages installed"

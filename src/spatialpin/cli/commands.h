@@ -1,0 +1,16 @@
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace spatialpin::cli {
+
+// Each subcommand lives in its own <name>_command.cc and registers itself on
+// the top-level app. The callback it sets runs after parsing succeeded; it
+// throws spatialpin::Error on failure (exit 1) and returns normally on success.
+void RegisterSynthCommand(CLI::App& app);
+void RegisterRenderCommand(CLI::App& app);
+void RegisterBenchCommand(CLI::App& app);
+
+}  // namespace spatialpin::cli
