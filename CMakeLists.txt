@@ -13,29 +13,56 @@ option(SPATIALPIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 
 include(cmake/Dependencies.cmake)
 
-# Sources are found by folder so that each domain folder owns its files; tests
-# sit beside the code as *_test.cc and are built into one binary per folder.
+# One archive per domain folder, linked along the domain DAG below, so that a
+# folder's tests build only what that folder stands on. `spatialpin` is all of
+# them. Tests sit beside the code as *_test.cc, one test binary per folder.
 set(SP_SRC_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/src)
-set(SP_DOMAINS util geometry image mesh render models scene reason plan eval)
+set(SP_DOMAINS)
+function(sp_domain name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${SP_SRC_ROOT}/spatialpin/${name}/*.cc)
+  list(FILTER sources EXCLUDE REGEX "_test\\.cc$")
+  set(target sp_${name})
+  if(sources)
+    add_library(${target} STATIC ${sources})
+    target_include_directories(${target} PUBLIC ${SP_SRC_ROOT})
+    target_compile_definitions(${target} PUBLIC SPATIALPIN_VERSION="${PROJECT_VERSION}")
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+    target_link_libraries(${target} PUBLIC sp_deps)
+    foreach(dep IN LISTS ARG_DEPS)
+      target_link_libraries(${target} PUBLIC sp_${dep})
+    endforeach()
+  else()
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE ${SP_SRC_ROOT})
+    target_link_libraries(${target} INTERFACE sp_deps)
+    foreach(dep IN LISTS ARG_DEPS)
+      target_link_libraries(${target} INTERFACE sp_${dep})
+    endforeach()
+  endif()
+  set(SP_DOMAINS ${SP_DOMAINS} ${name} PARENT_SCOPE)
+endfunction()
 
-set(SP_LIB_SOURCES)
+sp_domain(util)
+sp_domain(geometry DEPS util)
+sp_domain(image    DEPS util geometry)
+sp_domain(mesh     DEPS util geometry image)
+sp_domain(render   DEPS util geometry mesh image)
+sp_domain(models   DEPS util geometry image mesh)
+sp_domain(scene    DEPS util geometry image mesh render models)
+sp_domain(reason   DEPS util geometry scene)
+sp_domain(plan     DEPS util geometry mesh scene reason)
+sp_domain(eval     DEPS util geometry image mesh render models scene reason plan)
+
+add_library(spatialpin INTERFACE)
 foreach(domain IN LISTS SP_DOMAINS)
-  file(GLOB_RECURSE domain_sources CONFIGURE_DEPENDS
-       ${SP_SRC_ROOT}/spatialpin/${domain}/*.cc)
-  list(FILTER domain_sources EXCLUDE REGEX "_test\\.cc$|_bench\\.cc$")
-  list(APPEND SP_LIB_SOURCES ${domain_sources})
+  target_link_libraries(spatialpin INTERFACE sp_${domain})
 endforeach()
-
-add_library(spatialpin STATIC ${SP_LIB_SOURCES})
-target_include_directories(spatialpin PUBLIC ${SP_SRC_ROOT})
-target_compile_definitions(spatialpin PUBLIC SPATIALPIN_VERSION="${PROJECT_VERSION}")
-target_compile_options(spatialpin PRIVATE -Wall -Wextra -Wno-unused-parameter)
-target_link_libraries(spatialpin PUBLIC sp_deps)
 
 # CGAL's optimal OBB is ~200x slower unoptimised and heavy to compile: keep it
 # in one translation unit and always build it with -O2.
 set_source_files_properties(${SP_SRC_ROOT}/spatialpin/geometry/obb_cgal.cc
-  PROPERTIES COMPILE_OPTIONS "-O2;-DNDEBUG")
+  TARGET_DIRECTORY sp_geometry PROPERTIES COMPILE_OPTIONS "-O2;-DNDEBUG")
 
 file(GLOB SP_CLI_SOURCES CONFIGURE_DEPENDS ${SP_SRC_ROOT}/spatialpin/cli/*.cc)
 list(FILTER SP_CLI_SOURCES EXCLUDE REGEX "_test\\.cc$")
@@ -51,7 +78,12 @@ if(SPATIALPIN_BUILD_TESTS)
          ${SP_SRC_ROOT}/spatialpin/${domain}/*_test.cc)
     if(domain_tests)
       add_executable(${domain}_test ${domain_tests})
-      target_link_libraries(${domain}_test PRIVATE spatialpin GTest::gtest_main GTest::gmock)
+      if(domain STREQUAL "cli")
+        target_link_libraries(${domain}_test PRIVATE spatialpin)
+      else()
+        target_link_libraries(${domain}_test PRIVATE sp_${domain})
+      endif()
+      target_link_libraries(${domain}_test PRIVATE GTest::gtest_main GTest::gmock)
       target_compile_definitions(${domain}_test PRIVATE
         SPATIALPIN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
         SPATIALPIN_CLI="$<TARGET_FILE:spatialpin_cli>")
