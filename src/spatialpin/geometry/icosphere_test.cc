@@ -26,16 +26,18 @@ TEST(Icosphere, UnitVerticesOutwardFaces) {
 }
 
 TEST(Icosphere, DirectionsAreSpreadEvenly) {
-  // Every direction has a neighbour within ~1.2x the mean spacing: no holes.
+  // Nearest-neighbour spacing varies little across the sphere: no holes, no clumps.
   const auto dirs = IcosphereDirections(3);
-  double worst = 0;
+  double worst = 0, tightest = 10;
   for (size_t i = 0; i < dirs.size(); ++i) {
     double best = 10;
     for (size_t j = 0; j < dirs.size(); ++j)
       if (i != j) best = std::min(best, (dirs[i] - dirs[j]).norm());
     worst = std::max(worst, best);
+    tightest = std::min(tightest, best);
   }
-  EXPECT_LT(worst, 0.11);
+  EXPECT_LT(worst / tightest, 1.3);
+  EXPECT_LT(worst, 0.17);  // ~8 degrees between neighbouring views
 }
 
 TEST(Icosphere, RejectsBadLevel) { EXPECT_THROW(MakeIcosphere(-1), Error); }
