@@ -1,0 +1,57 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace spatialpin {
+
+// The plane n·p + d = 0 with a unit normal n; SignedDistance is positive on
+// the side the normal points to.
+struct Plane {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  double offset = 0.0;
+
+  double SignedDistance(const Eigen::Vector3d& p) const { return normal.dot(p) + offset; }
+  Eigen::Vector3d Project(const Eigen::Vector3d& p) const { return p - SignedDistance(p) * normal; }
+  Plane Flipped() const { return {-normal, -offset}; }
+  // This plane or its flip, whichever has `p` on its positive side (this plane
+  // when p lies on it).
+  Plane OrientedToward(const Eigen::Vector3d& p) const { return SignedDistance(p) < 0 ? Flipped() : *this; }
+};
+
+struct PlaneFitOptions {
+  double threshold_m = 0.01;  // inlier band: |signed distance| <= threshold_m
+  int iterations = 1000;      // upper bound on RANSAC samples
+  // RANSAC stops early once a sample of three inliers has been drawn with
+  // this probability, judged from the best inlier ratio so far.
+  double confidence = 0.999;
+  std::uint64_t seed = 0;
+  std::size_t min_inliers = 3;      // absolute floor (never below 3)
+  double min_inlier_fraction = 0.0;  // floor as a fraction of all points
+  // Flip the normal so that this point (e.g. the camera at the origin) lies
+  // on its positive side: a support plane's normal then faces the camera.
+  std::optional<Eigen::Vector3d> orient_toward;
+};
+
+struct PlaneFit {
+  Plane plane;
+  std::vector<std::size_t> inliers;  // ascending indices into the input
+  double rms_m = 0.0;                // RMS distance of the inliers to the plane
+};
+
+// Least-squares plane through all points (centroid and the smallest
+// eigenvector of their covariance). Throws spatialpin::Error for fewer than 3
+// points, non-finite coordinates or (nearly) collinear points.
+Plane FitPlaneLeastSquares(const std::vector<Eigen::Vector3d>& points);
+
+// RANSAC over 3-point samples drawn with std::mt19937_64(options.seed), then a
+// least-squares refit on the inliers; the reported inliers are those of the
+// refined plane. Same input and seed, same output. Throws spatialpin::Error
+// for fewer than 3 points, bad options, non-finite coordinates, or when no
+// plane gathers enough inliers.
+PlaneFit FitPlaneRansac(const std::vector<Eigen::Vector3d>& points, const PlaneFitOptions& options = {});
+
+}  // namespace spatialpin
