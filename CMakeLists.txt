@@ -59,10 +59,12 @@ foreach(domain IN LISTS SP_DOMAINS)
   target_link_libraries(spatialpin INTERFACE sp_${domain})
 endforeach()
 
-# CGAL's optimal OBB is ~200x slower unoptimised and heavy to compile: keep it
-# in one translation unit and always build it with -O2.
-set_source_files_properties(${SP_SRC_ROOT}/spatialpin/geometry/obb_cgal.cc
-  TARGET_DIRECTORY sp_geometry PROPERTIES COMPILE_OPTIONS "-O2;-DNDEBUG")
+# CGAL is ~200x slower unoptimised and heavy to compile: each use sits in one
+# translation unit, always built with -O2.
+set_source_files_properties(
+  ${SP_SRC_ROOT}/spatialpin/geometry/obb_cgal.cc
+  ${SP_SRC_ROOT}/spatialpin/mesh/convex_hull_cgal.cc
+  PROPERTIES COMPILE_OPTIONS "-O2;-DNDEBUG")
 
 file(GLOB SP_CLI_SOURCES CONFIGURE_DEPENDS ${SP_SRC_ROOT}/spatialpin/cli/*.cc)
 list(FILTER SP_CLI_SOURCES EXCLUDE REGEX "_test\\.cc$")

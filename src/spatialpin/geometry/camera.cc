@@ -69,6 +69,15 @@ PinholeCamera PinholeCamera::Scaled(double sx, double sy) const {
   return c;
 }
 
+PinholeCamera PinholeCamera::Cropped(int x0, int y0, int w, int h) const {
+  PinholeCamera c = *this;
+  c.cx -= x0;
+  c.cy -= y0;
+  c.width = w;
+  c.height = h;
+  return c;
+}
+
 void PinholeCamera::Validate(const std::string& what) const {
   if (width <= 0 || height <= 0)
     throw Error(fmt::format("{}: image size {}x{} is not positive", what, width, height));

@@ -32,6 +32,8 @@ struct PinholeCamera {
   bool InImage(const Eigen::Vector2d& uv) const;
   // Same intrinsics for an image resized by (sx, sy).
   PinholeCamera Scaled(double sx, double sy) const;
+  // The camera of the sub-image `width` x `height` whose top-left pixel is (x0, y0).
+  PinholeCamera Cropped(int x0, int y0, int width, int height) const;
   // Throws spatialpin::Error naming `what` when K is not usable for this size.
   void Validate(const std::string& what) const;
 };

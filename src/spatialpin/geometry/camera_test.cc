@@ -45,6 +45,15 @@ TEST(PinholeCamera, ScaledKeepsRays) {
   EXPECT_TRUE(half.Ray({10, 20}).isApprox(c.Ray({20.5, 40.5}), 1e-12));
 }
 
+TEST(PinholeCamera, CroppedShiftsThePrincipalPoint) {
+  const PinholeCamera c = PinholeCamera::FromVerticalFov(0.8, 640, 480);
+  const PinholeCamera crop = c.Cropped(100, 50, 64, 32);
+  EXPECT_EQ(crop.width, 64);
+  EXPECT_EQ(crop.height, 32);
+  const Eigen::Vector3d p(0.1, -0.05, 1.2);
+  EXPECT_TRUE((crop.Project(p) + Eigen::Vector2d(100, 50)).isApprox(c.Project(p), 1e-12));
+}
+
 TEST(PinholeCamera, ValidateNamesTheProblem) {
   PinholeCamera c = PinholeCamera::FromVerticalFov(0.8, 640, 480);
   EXPECT_NO_THROW(c.Validate("camera.json"));
