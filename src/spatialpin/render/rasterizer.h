@@ -10,6 +10,12 @@
 
 namespace spatialpin {
 
+// Geometry closer to the camera than this (camera z, metres) is clipped away.
+inline constexpr double kRenderNearPlaneM = 1e-3;
+// Largest image side the rasterizer accepts (keeps its fixed-point edge
+// functions exact in 64-bit integers).
+inline constexpr int kRenderMaxImageSide = 8192;
+
 // One mesh placed in the camera frame for rendering.
 struct RenderItem {
   const TriangleMesh* mesh = nullptr;
@@ -26,7 +32,8 @@ struct RenderLayers {
   bool color = false;
 };
 
-// Rendered layers, each width x height of the camera.
+// Rendered layers, each width x height of the camera; layers not asked for are
+// left empty.
 struct RenderResult {
   cv::Mat mask;   // CV_8U, 255 where any item covers the pixel centre, else 0
   cv::Mat depth;  // CV_32F, perpendicular depth (camera z) in metres, 0 where empty
@@ -37,14 +44,21 @@ struct RenderResult {
 // Our own z-buffer rasterizer: it is the hot path of template matching
 // (hundreds of small silhouettes per object), where a general renderer or
 // OpenGL context costs more than the drawing. Coverage is tested at pixel
-// centres (integer coordinates, as the camera model states), with a top-left
-// fill rule so shared edges are drawn once. Triangles crossing the near plane
-// are clipped.
+// centres (integer coordinates, as the camera model states) against vertices
+// snapped to 1/256 pixel, with a top-left fill rule so shared edges are drawn
+// once. Triangles crossing the near plane are clipped; back faces are drawn
+// (open meshes have no "inside"). Depth and per-vertex colours are
+// interpolated perspective-correctly; the shading is per face,
+// 0.2 + 0.8 |cos| of the angle between the face normal and the direction from
+// the face's centroid to the camera (two-sided, since back faces are drawn).
+// Throws spatialpin::Error for an item without a mesh, a face index out of
+// range, a non-finite vertex or pose, or an unusable camera.
 RenderResult Render(const std::vector<RenderItem>& items, const PinholeCamera& camera,
                     const RenderLayers& layers = {});
 
 // Fast silhouette of one mesh into `mask` (reallocated to the camera size when
-// needed, CV_8U 0/255). Reuses the caller's buffer across calls.
+// needed, CV_8U 0/255). Reuses the caller's buffer and its own per-thread
+// scratch across calls; equals Render's mask layer for the same mesh and pose.
 void RenderMask(const TriangleMesh& mesh, const Sim3& camera_from_object, const PinholeCamera& camera,
                 cv::Mat& mask);
 
