@@ -21,19 +21,26 @@ struct FrameObject {
 };
 
 // One image and what came with it: the "frame folder" every stage reads.
-//   rgb.png | rgb.jpg                 required
-//   depth.png (16-bit) | depth.tiff (float32 metres)   optional
+//   rgb.png | rgb.jpg                 required (exactly one)
+//   depth.png (16-bit, units of camera.json's depth_scale_m, default 0.001 m)
+//     | depth.tiff (float32 metres)   optional
 //   camera.json  {"K": [[..],[..],[..]] | "fov_v_deg": f, "width", "height", "depth_scale_m"}
+//                width and height must be the rgb's
 //   objects.json [{"id", "name", "description", "box": [x, y, w, h]}]
-//   masks/obj_<id>.png (binary) | masks/index.png (pixel value = id + 1)
-//   meshes/obj_<id>.{ply,obj,glb}
+//                only "id" (a non-negative integer) is required
+//   masks/obj_<id>.png (binary, any nonzero = inside) | masks/index.png (pixel value = id + 1)
+//   masks_amodal/obj_<id>.png         optional occlusion-free masks (synthetic ground truth)
+//   meshes/obj_<id>.{ply,obj,glb}     recorded, not loaded
+// An id with a mask or mesh but no entry in objects.json becomes an object
+// named "object <id>".
 struct Frame {
   std::filesystem::path dir;
   cv::Mat rgb;                           // CV_8UC3, BGR (OpenCV order)
   cv::Mat depth_m;                       // CV_32F metres, 0 = invalid; empty when the folder has none
   std::optional<PinholeCamera> camera;   // from camera.json; nullopt when absent
   std::vector<FrameObject> objects;      // from objects.json, or one per mask when absent
-  std::map<int, cv::Mat> masks;          // id -> CV_8U 0/255, same size as rgb
+  std::map<int, cv::Mat> masks;          // id -> CV_8U 0/255 visible mask, same size as rgb
+  std::map<int, cv::Mat> amodal_masks;   // id -> CV_8U 0/255 occlusion-free mask, when known
   std::map<int, std::filesystem::path> mesh_paths;  // id -> mesh file
 };
 
@@ -43,9 +50,17 @@ struct Frame {
 // finite positive value. NaN/inf/negative depth pixels become 0 (invalid).
 Frame LoadFrame(const std::filesystem::path& dir);
 
-// Writes a frame folder (16-bit PNG depth with the given scale). Never
-// overwrites a different existing folder's files silently: the caller picks
-// an empty or own output directory.
+// Writes a frame folder: rgb.png (last, so a folder cut short by a killed run
+// has no image and fails to load rather than loading half), depth.png
+// (16-bit, units of depth_scale_m), camera.json (K, fov_v_deg, width, height,
+// depth_scale_m), objects.json, masks/ and masks_amodal/obj_<id>.png, and
+// meshes/obj_<id>.<ext> copied from mesh_paths (a path that already is that
+// destination is left for the caller to write). Each file is replaced
+// atomically. Throws spatialpin::Error naming the file for parts whose size
+// disagrees with the rgb, depth beyond the 16-bit range, depth without a
+// camera at a scale other than 0.001 (the scale would be lost), and when the
+// folder already holds frame files this frame would not replace (they would
+// mix two frames on loading).
 void WriteFrame(const Frame& frame, const std::filesystem::path& dir, double depth_scale_m = 0.001);
 
 }  // namespace spatialpin
