@@ -12,5 +12,6 @@ namespace spatialpin::cli {
 void RegisterSynthCommand(CLI::App& app);
 void RegisterRenderCommand(CLI::App& app);
 void RegisterBenchCommand(CLI::App& app);
+void RegisterEvalCommand(CLI::App& app);
 
 }  // namespace spatialpin::cli

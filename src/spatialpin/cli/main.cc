@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   spatialpin::cli::RegisterSynthCommand(app);
   spatialpin::cli::RegisterRenderCommand(app);
   spatialpin::cli::RegisterBenchCommand(app);
+  spatialpin::cli::RegisterEvalCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
