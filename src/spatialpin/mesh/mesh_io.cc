@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -12,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "spatialpin/image/file_bytes.h"
+#include "spatialpin/mesh/ply_reader.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
@@ -35,6 +37,35 @@ TriangleMesh FromAssimp(const aiMesh& m) {
   return out;
 }
 
+TriangleMesh ReadWithAssimp(const std::string& file) {
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(
+      file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
+  if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0)
+    throw Error(fmt::format("{}: cannot read mesh (corrupt, truncated or unsupported?): {}", file, importer.GetErrorString()));
+  TriangleMesh mesh;
+  for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
+    TriangleMesh part = FromAssimp(*scene->mMeshes[i]);
+    if (!part.faces.empty()) mesh.Append(part);
+  }
+  return mesh;
+}
+
+// The checks and the unit rule shared by every format.
+TriangleMesh CheckedInMetres(TriangleMesh mesh, const std::string& file, MeshUnits units) {
+  if (mesh.faces.empty()) throw Error(fmt::format("{}: mesh holds no triangles", file));
+  for (const auto& v : mesh.vertices)
+    if (!v.allFinite()) throw Error(fmt::format("{}: mesh has non-finite vertex coordinates", file));
+  bool millimetres = units == MeshUnits::kMillimetres;
+  if (units == MeshUnits::kAuto) {
+    const auto [lo, hi] = mesh.Bounds();
+    millimetres = (hi - lo).norm() > kAutoMillimetreDiagonal;
+  }
+  if (millimetres)
+    for (auto& v : mesh.vertices) v *= 0.001f;
+  return mesh;
+}
+
 uint8_t ColorByte(float c) { return static_cast<uint8_t>(std::lround(std::clamp(c, 0.f, 1.f) * 255.f)); }
 
 // Little-endian regardless of the host, as the PLY header promises.
@@ -49,29 +80,9 @@ void AppendLe(std::string& out, T value) {
 TriangleMesh ReadMesh(const std::filesystem::path& path, MeshUnits units) {
   const std::string file = path.string();
   if (!std::filesystem::is_regular_file(path)) throw Error(fmt::format("{}: mesh file does not exist", file));
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(
-      file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
-  if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0)
-    throw Error(fmt::format("{}: cannot read mesh (corrupt, truncated or unsupported?): {}", file, importer.GetErrorString()));
-
-  TriangleMesh mesh;
-  for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
-    TriangleMesh part = FromAssimp(*scene->mMeshes[i]);
-    if (!part.faces.empty()) mesh.Append(part);
-  }
-  if (mesh.faces.empty()) throw Error(fmt::format("{}: mesh has no triangles", file));
-  for (const auto& v : mesh.vertices)
-    if (!v.allFinite()) throw Error(fmt::format("{}: mesh has non-finite vertex coordinates", file));
-
-  bool millimetres = units == MeshUnits::kMillimetres;
-  if (units == MeshUnits::kAuto) {
-    const auto [lo, hi] = mesh.Bounds();
-    millimetres = (hi - lo).norm() > kAutoMillimetreDiagonal;
-  }
-  if (millimetres)
-    for (auto& v : mesh.vertices) v *= 0.001f;
-  return mesh;
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  return CheckedInMetres(extension == ".ply" ? ReadPly(path) : ReadWithAssimp(file), file, units);
 }
 
 void ValidateMeshForWriting(const TriangleMesh& mesh, const std::string& what) {

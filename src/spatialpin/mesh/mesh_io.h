@@ -19,12 +19,13 @@ enum class MeshUnits {
 };
 inline constexpr double kAutoMillimetreDiagonal = 10.0;
 
-// Reads PLY (ascii or binary), OBJ, glTF or GLB with assimp: polygons are
-// triangulated, identical vertices joined, node transforms applied, all meshes
-// of the file merged into one, and vertex colours kept when every part has
-// them. Returns the mesh in metres. Throws spatialpin::Error naming the file
-// when it is missing, unreadable or corrupt, holds no triangles, or has
-// non-finite coordinates.
+// Reads PLY (any extension case) with our own reader (ply_reader.h), and OBJ,
+// glTF or GLB with assimp: polygons are triangulated, identical vertices
+// joined (assimp only; PLY vertices are kept as in the file), node transforms
+// applied, all meshes of the file merged into one, and vertex colours kept
+// when every part has them. Returns the mesh in metres. Throws
+// spatialpin::Error naming the file when it is missing, unreadable or
+// corrupt, holds no triangles, or has non-finite coordinates.
 TriangleMesh ReadMesh(const std::filesystem::path& path, MeshUnits units);
 
 enum class PlyFormat { kBinaryLittleEndian, kAscii };

@@ -8,6 +8,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "spatialpin/mesh/primitives.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
@@ -143,7 +144,7 @@ TEST_F(MeshIoTest, BadFilesAreErrorsNamingThePath) {
   ExpectErrorNaming([&] { ReadMesh(dir_ / "missing.ply", MeshUnits::kMetres); }, dir_ / "missing.ply",
                     "does not exist");
   const fs::path empty = WriteText("empty.ply", "");
-  ExpectErrorNaming([&] { ReadMesh(empty, MeshUnits::kMetres); }, empty, "cannot read mesh");
+  ExpectErrorNaming([&] { ReadMesh(empty, MeshUnits::kMetres); }, empty, "not a PLY file");
   const fs::path corrupt = WriteText("corrupt.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1000\n"
                                                     "property float x\nend_header\n\x01\x02");
   ExpectErrorNaming([&] { ReadMesh(corrupt, MeshUnits::kMetres); }, corrupt, "");
@@ -151,6 +152,46 @@ TEST_F(MeshIoTest, BadFilesAreErrorsNamingThePath) {
   ExpectErrorNaming([&] { ReadMesh(junk, MeshUnits::kMetres); }, junk, "");
   const fs::path points = WriteText("points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
   ExpectErrorNaming([&] { ReadMesh(points, MeshUnits::kMetres); }, points, "");
+}
+
+// The primitives whose binary PLY crashed assimp 5.2 (body bytes that look like
+// whitespace right after end_header) and one that did not, with colours.
+TEST_F(MeshIoTest, PrimitivesRoundTripExactlyInBothPlyFormats) {
+  for (TriangleMesh m : {MakeCylinder(0.04, 0.16).mesh, MakeBox(0.14, 0.08, 0.1).mesh, MakeBox(1, 1, 1).mesh,
+                         MakeSphere(0.05).mesh}) {
+    m.vertex_colors.clear();
+    for (size_t i = 0; i < m.vertices.size(); ++i)  // every byte value 0..255 is representable exactly
+      m.vertex_colors.emplace_back((i % 256) / 255.f, ((7 * i) % 256) / 255.f, 1.f);
+    for (const PlyFormat format : {PlyFormat::kBinaryLittleEndian, PlyFormat::kAscii}) {
+      WritePly(dir_ / "p.ply", m, format);
+      const TriangleMesh back = ReadMesh(dir_ / "p.ply", MeshUnits::kAuto);
+      // Vertices are kept in file order, so everything compares index by index.
+      EXPECT_EQ(back.vertices, m.vertices);
+      EXPECT_EQ(back.faces, m.faces);
+      ASSERT_EQ(back.vertex_colors.size(), m.vertex_colors.size());
+      for (size_t i = 0; i < m.vertex_colors.size(); ++i)
+        EXPECT_LE((back.vertex_colors[i] - m.vertex_colors[i]).cwiseAbs().maxCoeff(), 1e-6f) << i;
+    }
+  }
+}
+
+TEST_F(MeshIoTest, PlyExtensionIsCaseInsensitive) {
+  const TriangleMesh m = ColouredTetrahedron();
+  WritePly(dir_ / "UPPER.PLY", m);
+  ExpectSameTriangles(m, ReadMesh(dir_ / "UPPER.PLY", MeshUnits::kMetres), 0.f, 0.5f / 255.f + 1e-6f);
+}
+
+TEST_F(MeshIoTest, PlyPointCloudAndNonFiniteCoordinatesAreErrors) {
+  const std::string header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                             "property float z\n";
+  const fs::path cloud = WriteText("cloud.ply", header + "end_header\n0 0 0\n1 0 0\n0 1 0\n");
+  ExpectErrorNaming([&] { ReadMesh(cloud, MeshUnits::kMetres); }, cloud, "holds no triangles");
+  const fs::path nan = WriteText("nan.ply", header + "element face 1\nproperty list uchar int vertex_indices\n"
+                                                     "end_header\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n");
+  ExpectErrorNaming([&] { ReadMesh(nan, MeshUnits::kMetres); }, nan, "non-finite");
+  const fs::path big = WriteText("big.ply", header + "element face 1\nproperty list uchar int vertex_indices\n"
+                                                     "end_header\n0 0 0\n1 1e300 0\n0 1 0\n3 0 1 2\n");
+  ExpectErrorNaming([&] { ReadMesh(big, MeshUnits::kMetres); }, big, "non-finite");
 }
 
 TEST_F(MeshIoTest, WritingAnEmptyOrBrokenMeshIsAnError) {
