@@ -7,6 +7,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "spatialpin/eval/synth/ground_truth.h"
+#include "spatialpin/eval/synth/synth_dataset.h"
 #include "spatialpin/scene/json_read.h"
 #include "spatialpin/scene/scene_json.h"
 #include "spatialpin/util/error.h"
@@ -274,6 +276,56 @@ TEST(SceneEval, DirectoryPairsPoolScenesAndReportMissingPredictions) {
   // A malformed prediction is an error, not a silent "missing".
   std::ofstream(root / "pred" / "scene_0001" / "scene.json") << "{";
   EXPECT_THROW(EvaluateScenePairs(pairs), Error);
+}
+
+}  // namespace
+}  // namespace spatialpin
+
+namespace spatialpin {
+namespace {
+
+// The synth generator's own gt.json, against a prediction built from its world
+// truth (assigned axes, sizes, tilt) shifted 1 cm along world x: pins the
+// reader to the writer's real field names and frames.
+TEST(SceneEval, ReadsTheSynthGeneratorsGroundTruth) {
+  synth::SynthOptions options;
+  options.width = 160;
+  options.height = 120;
+  options.min_objects = 4;
+  options.max_objects = 6;
+  int scored_axes = 0;
+  for (int index = 0; index < 3; ++index) {
+    const synth::GeneratedScene g = synth::GenerateScene(11, index, options);
+    const nlohmann::json gt_json = synth::GroundTruthJson(g.scene, g.truth, options, 11);
+    const GtScene gt = GroundTruthFromJson(nlohmann::json::parse(gt_json.dump()), "gt.json");
+    ASSERT_EQ(gt.objects.size(), g.truth.size());
+    Scene pred;
+    pred.world_from_camera = g.scene.world_from_camera;
+    for (const synth::ObjectTruth& t : g.truth) {
+      SceneObject o;
+      o.id = t.id;
+      o.ok = true;
+      o.world_from_object = Rigid3(t.axes_world, Eigen::Vector3d(t.center_world + Eigen::Vector3d(0.01, 0, 0)));
+      o.size_m = t.size_m;
+      o.tilt_rad = t.tilt_rad;
+      pred.objects.push_back(o);
+    }
+    SceneEvalReport r;
+    EvaluateScene(gt, &pred, r);
+    Finalize(r);
+    EXPECT_EQ(r.ok, static_cast<int>(g.truth.size()));
+    for (const ObjectEval& e : r.objects) {
+      EXPECT_NEAR(e.center_err_m, 0.01, 1e-9) << e.name;
+      EXPECT_NEAR(e.size_rel_err.maxCoeff(), 0, 1e-9) << e.name;
+      EXPECT_EQ(e.axis_err_deg.has_value(), e.shape != "sphere") << e.name;
+      if (e.axis_err_deg) {
+        EXPECT_NEAR(*e.axis_err_deg, 0, 1e-4) << e.name;
+        ++scored_axes;
+      }
+      if (e.tilt_err_deg) EXPECT_NEAR(*e.tilt_err_deg, 0, 1e-9) << e.name;
+    }
+  }
+  EXPECT_GT(scored_axes, 5);
 }
 
 }  // namespace
