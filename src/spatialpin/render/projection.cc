@@ -1,6 +1,8 @@
 #include "spatialpin/render/projection.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -9,7 +11,7 @@
 namespace spatialpin::raster {
 
 void ValidateRenderCamera(const PinholeCamera& camera, std::string_view what) {
-  camera.Validate(std::string(what));
+  camera.ValidateIntrinsics(std::string(what));
   if (camera.width > kRenderMaxImageSide || camera.height > kRenderMaxImageSide)
     throw Error(fmt::format("{}: image size {}x{} exceeds the rasterizer's limit of {} pixels a side", what,
                             camera.width, camera.height, kRenderMaxImageSide));
@@ -31,6 +33,7 @@ void ProjectMesh(const TriangleMesh& mesh, const Sim3& camera_from_object, const
   const size_t n = mesh.vertices.size();
   out.homogeneous.resize(n);
   out.screen.resize(n);
+  float min_z = std::numeric_limits<float>::infinity();
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3f& v = mesh.vertices[i];
     const Eigen::Vector3f h = p.leftCols<3>() * v + p.col(3);
@@ -38,7 +41,9 @@ void ProjectMesh(const TriangleMesh& mesh, const Sim3& camera_from_object, const
       throw Error(fmt::format("{}: mesh vertex {} ({}, {}, {}) is not finite", what, i, v.x(), v.y(), v.z()));
     out.homogeneous[i] = h;
     out.screen[i] = SnapHomogeneous(h);
+    min_z = std::min(min_z, h.z());
   }
+  out.all_beyond_near = min_z >= float(kRenderNearPlaneM);
 }
 
 void ThrowBadFace(std::string_view what, size_t face, const Eigen::Vector3i& f, size_t vertices) {

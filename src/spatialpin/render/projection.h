@@ -48,6 +48,7 @@ inline ScreenVertex SnapClipped(const Eigen::Vector3f& h) {
 struct ProjectedMesh {
   std::vector<Eigen::Vector3f> homogeneous;
   std::vector<ScreenVertex> screen;
+  bool all_beyond_near = true;  // no vertex in front of the near plane
 };
 
 // Throws spatialpin::Error (prefixed with `what`) when the camera is unusable.

@@ -56,10 +56,29 @@ struct RenderResult {
 RenderResult Render(const std::vector<RenderItem>& items, const PinholeCamera& camera,
                     const RenderLayers& layers = {});
 
+// A mesh prepared for many silhouettes of it (template matching). A closed
+// mesh (every edge shared by exactly two faces traversing it in opposite
+// directions) seen from outside is met by every pixel ray in a front face, so
+// RenderMask then skips its back faces: about half the work, the same mask.
+// Holds a reference: the mesh must outlive it and not change.
+class MaskMesh {
+ public:
+  explicit MaskMesh(const TriangleMesh& mesh);
+  const TriangleMesh& mesh() const { return *mesh_; }
+  bool closed() const { return closed_; }
+
+ private:
+  const TriangleMesh* mesh_;
+  bool closed_;
+};
+
 // Fast silhouette of one mesh into `mask` (reallocated to the camera size when
 // needed, CV_8U 0/255). Reuses the caller's buffer and its own per-thread
 // scratch across calls; equals Render's mask layer for the same mesh and pose.
 void RenderMask(const TriangleMesh& mesh, const Sim3& camera_from_object, const PinholeCamera& camera,
                 cv::Mat& mask);
+// The same for a prepared mesh; back faces are skipped when it is closed and
+// no vertex lies in front of the near plane (the camera may be inside).
+void RenderMask(const MaskMesh& mesh, const Sim3& camera_from_object, const PinholeCamera& camera, cv::Mat& mask);
 
 }  // namespace spatialpin

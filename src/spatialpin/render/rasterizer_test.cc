@@ -265,6 +265,41 @@ TEST(Rasterizer, RenderMaskEqualsRenderMaskLayer) {
   }
 }
 
+TEST(Rasterizer, MaskMeshKnowsClosedMeshes) {
+  EXPECT_TRUE(MaskMesh(Box({0, 0, 0}, {1, 1, 1})).closed());
+  const TriangleMesh sphere = Sphere(2, 1.0f);
+  EXPECT_TRUE(MaskMesh(sphere).closed());
+  TriangleMesh open_box = Box({0, 0, 0}, {1, 1, 1});
+  open_box.faces.pop_back();
+  EXPECT_FALSE(MaskMesh(open_box).closed());
+  TriangleMesh flipped = Box({0, 0, 0}, {1, 1, 1});
+  std::swap(flipped.faces[0][1], flipped.faces[0][2]);  // inconsistent winding
+  EXPECT_FALSE(MaskMesh(flipped).closed());
+  EXPECT_FALSE(MaskMesh(TriangleMesh{}).closed());
+}
+
+TEST(Rasterizer, CulledClosedMeshMaskEqualsAllFacesMask) {
+  const PinholeCamera cam = Camera(90, 47.5, 96);
+  TriangleMesh two_boxes = Box({-0.3f, -0.2f, -0.1f}, {0.0f, 0.2f, 0.1f});  // non-convex union
+  two_boxes.Append(Box({-0.1f, -0.05f, -0.3f}, {0.3f, 0.05f, 0.3f}));
+  const TriangleMesh sphere = Sphere(3, 0.25f);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> uni(-1, 1);
+  cv::Mat culled, all;
+  for (const TriangleMesh* mesh : {static_cast<const TriangleMesh*>(&two_boxes), &sphere}) {
+    const MaskMesh prepared(*mesh);
+    ASSERT_TRUE(prepared.closed());
+    for (int trial = 0; trial < 30; ++trial) {
+      const Eigen::Quaterniond q = Eigen::Quaterniond(uni(rng), uni(rng), uni(rng), uni(rng)).normalized();
+      // z from 0.05 (camera inside the mesh: culling must stay off) to 1.3.
+      const Sim3 pose(1.0, q, {0.2 * uni(rng), 0.2 * uni(rng), 0.675 + 0.625 * uni(rng)});
+      RenderMask(prepared, pose, cam, culled);
+      RenderMask(*mesh, pose, cam, all);
+      EXPECT_EQ(cv::countNonZero(culled != all), 0) << "trial " << trial;
+    }
+  }
+}
+
 TEST(Rasterizer, RenderMaskReusesTheBuffer) {
   const PinholeCamera cam = Camera(50, 31.5, 64);
   const TriangleMesh box = Box({-0.1f, -0.1f, 1.0f}, {0.1f, 0.1f, 1.2f});

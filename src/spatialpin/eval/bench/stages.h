@@ -1,0 +1,12 @@
+#pragma once
+
+#include "spatialpin/eval/bench/bench_registry.h"
+
+namespace spatialpin::bench {
+
+// Stage sets by domain, each with fixed (seeded) inputs; the bench command
+// registers them all.
+void RegisterRenderBenchStages(BenchRegistry& registry);    // render.*
+void RegisterGeometryBenchStages(BenchRegistry& registry);  // geometry.*
+
+}  // namespace spatialpin::bench
