@@ -78,11 +78,17 @@ PinholeCamera PinholeCamera::Cropped(int x0, int y0, int w, int h) const {
   return c;
 }
 
-void PinholeCamera::Validate(const std::string& what) const {
+void PinholeCamera::ValidateIntrinsics(const std::string& what) const {
   if (width <= 0 || height <= 0)
     throw Error(fmt::format("{}: image size {}x{} is not positive", what, width, height));
   if (!(fx > 0) || !(fy > 0) || !std::isfinite(fx) || !std::isfinite(fy))
     throw Error(fmt::format("{}: focal lengths fx={} fy={} must be positive and finite", what, fx, fy));
+  if (!std::isfinite(cx) || !std::isfinite(cy))
+    throw Error(fmt::format("{}: principal point ({}, {}) is not finite", what, cx, cy));
+}
+
+void PinholeCamera::Validate(const std::string& what) const {
+  ValidateIntrinsics(what);
   // A principal point far outside the image means K belongs to another size.
   if (cx < -0.25 * width || cx > 1.25 * width || cy < -0.25 * height || cy > 1.25 * height)
     throw Error(fmt::format("{}: principal point ({}, {}) does not fit a {}x{} image; is K for another resolution?",

@@ -34,7 +34,11 @@ struct PinholeCamera {
   PinholeCamera Scaled(double sx, double sy) const;
   // The camera of the sub-image `width` x `height` whose top-left pixel is (x0, y0).
   PinholeCamera Cropped(int x0, int y0, int width, int height) const;
-  // Throws spatialpin::Error naming `what` when K is not usable for this size.
+  // Throws spatialpin::Error naming `what` when the size or focal lengths are
+  // not usable. Sub-image cameras (crops) may have any principal point.
+  void ValidateIntrinsics(const std::string& what) const;
+  // ValidateIntrinsics, and a principal point that fits the image: for K a
+  // user gave, where a far-off point means K belongs to another resolution.
   void Validate(const std::string& what) const;
 };
 

@@ -36,16 +36,18 @@ TEST(WorldFrame, BottomUpDepthIsPlusZ) {
 }
 
 TEST(WorldFrame, GravityFrameFromUpVector) {
-  // Camera pitched 30 degrees down: world up seen from the camera tilts toward +z.
+  // Camera pitched 30 degrees down: world up, seen from the camera, is image-up
+  // tilted back toward the viewer (-z).
   const double pitch = 30.0 * M_PI / 180.0;
-  const Eigen::Vector3d up_camera(0, -std::cos(pitch), std::sin(pitch));
+  const Eigen::Vector3d up_camera(0, -std::cos(pitch), -std::sin(pitch));
   const Rigid3 w = WorldFromCameraForUp(up_camera);
   ExpectRightHanded(w);
   EXPECT_TRUE((w.rotation * up_camera).isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
   // Camera forward projects on world +y, camera right stays world +x.
   const Eigen::Vector3d fwd = w.rotation * Eigen::Vector3d::UnitZ();
   EXPECT_NEAR(fwd.x(), 0, 1e-12);
-  EXPECT_GT(fwd.y(), 0);
+  EXPECT_NEAR(fwd.y(), std::cos(pitch), 1e-12);
+  EXPECT_NEAR(fwd.z(), -std::sin(pitch), 1e-12);  // looking down
   EXPECT_TRUE((w.rotation * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitX(), 1e-12));
   // With a level camera it equals the horizontal shot-angle frame.
   EXPECT_TRUE(WorldFromCameraForUp({0, -1, 0}).Matrix().isApprox(

@@ -1,0 +1,103 @@
+#include "spatialpin/scene/coarse3d.h"
+
+#include <algorithm>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "spatialpin/geometry/plane_fit.h"
+#include "spatialpin/util/error.h"
+
+namespace spatialpin {
+namespace {
+
+// Several large planes are usual indoors (floor, walls, table). The support
+// plane is the first one found whose camera-facing normal points up in the
+// image (n.y < -0.5: a floor or table seen from above the horizon), else the
+// largest one (e.g. a table seen straight from above).
+std::optional<PlaneFit> FindSupportPlane(std::vector<Eigen::Vector3d> points, const CoarseSceneOptions& opt) {
+  std::optional<PlaneFit> largest;
+  for (int attempt = 0; attempt < 3 && points.size() >= 50; ++attempt) {
+    PlaneFitOptions po;
+    po.threshold_m = opt.plane_threshold_m;
+    po.seed = opt.seed + attempt;
+    po.min_inlier_fraction = 0.1;
+    po.orient_toward = Eigen::Vector3d::Zero();
+    PlaneFit fit;
+    try {
+      fit = FitPlaneRansac(points, po);
+    } catch (const Error&) {
+      break;
+    }
+    if (fit.plane.normal.y() < -0.5) return fit;
+    if (!largest) largest = fit;
+    std::vector<Eigen::Vector3d> rest;
+    std::vector<bool> inlier(points.size(), false);
+    for (size_t i : fit.inliers) inlier[i] = true;
+    for (size_t i = 0; i < points.size(); ++i)
+      if (!inlier[i]) rest.push_back(points[i]);
+    points = std::move(rest);
+  }
+  return largest;
+}
+
+double Percentile(std::vector<double>& v, double q) {
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+}  // namespace
+
+CoarseScene EstimateCoarseScene(const cv::Mat& depth_m, const PinholeCamera& camera, const cv::Mat& objects_mask,
+                                const CoarseSceneOptions& opt) {
+  cv::Mat excluded;
+  if (!objects_mask.empty())
+    cv::dilate(objects_mask, excluded, cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7}));
+  std::vector<Eigen::Vector3d> all, background;
+  for (int v = 0; v < depth_m.rows; v += opt.stride_px) {
+    const float* d = depth_m.ptr<float>(v);
+    for (int u = 0; u < depth_m.cols; u += opt.stride_px) {
+      if (!(d[u] > 0)) continue;
+      const Eigen::Vector3d p = camera.BackProject({u, v}, d[u]);
+      all.push_back(p);
+      if (excluded.empty() || !excluded.at<uint8_t>(v, u)) background.push_back(p);
+    }
+  }
+  if (all.empty()) throw Error("scene size: the depth map has no valid pixel");
+
+  CoarseScene out;
+  const std::optional<PlaneFit> plane = FindSupportPlane(background, opt);
+  if (plane) {
+    SupportPlane sp;
+    sp.up_camera = plane->plane.normal;
+    sp.offset_camera = plane->plane.offset;
+    sp.inliers = static_cast<int>(plane->inliers.size());
+    out.support_plane = sp;
+  }
+  if (opt.shot_angle) {
+    out.world_from_camera = WorldFromCameraForShotAngle(*opt.shot_angle);
+    out.frame_source = "shot-angle:" + ToString(*opt.shot_angle);
+  } else if (plane) {
+    out.world_from_camera = WorldFromCameraForUp(plane->plane.normal);
+    out.frame_source = "support-plane";
+  } else {
+    out.world_from_camera = WorldFromCameraForShotAngle(ShotAngle::kHorizontal);
+    out.frame_source = "shot-angle:horizontal (default: no support plane found)";
+  }
+  if (out.support_plane) {
+    // The camera sits at the world origin; the plane is offset_camera away from it along -up.
+    const Eigen::Vector3d on_plane = -out.support_plane->offset_camera * out.support_plane->up_camera;
+    out.support_plane->height_world = (out.world_from_camera * on_plane).z();
+  }
+
+  for (int axis = 0; axis < 3; ++axis) {
+    std::vector<double> c(all.size());
+    for (size_t i = 0; i < all.size(); ++i) c[i] = (out.world_from_camera * all[i])[axis];
+    out.scene_min_m[axis] = Percentile(c, opt.extent_percentile);
+    out.scene_max_m[axis] = Percentile(c, 1.0 - opt.extent_percentile);
+  }
+  return out;
+}
+
+}  // namespace spatialpin

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "spatialpin/geometry/camera.h"
+#include "spatialpin/geometry/world_frame.h"
+#include "spatialpin/scene/scene.h"
+
+namespace spatialpin {
+
+struct CoarseSceneOptions {
+  std::optional<ShotAngle> shot_angle;  // when set, it fixes the world frame (e.g. the VLM's conclusion)
+  double plane_threshold_m = 0.01;
+  std::uint64_t seed = 0;
+  int stride_px = 2;                    // back-project every n-th pixel
+  double extent_percentile = 0.01;      // scene min/max are the 1st/99th percentiles: no flying pixels
+};
+
+struct CoarseScene {
+  Rigid3 world_from_camera;
+  std::string frame_source;
+  std::optional<SupportPlane> support_plane;
+  Eigen::Vector3d scene_min_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d scene_max_m = Eigen::Vector3d::Zero();
+};
+
+// Stage 1 ("Coarse 3D Scene Understanding", scene size): back-projects the
+// depth, fits the support plane on background pixels (outside `objects_mask`),
+// builds the world frame (shot angle when given, else the plane's up normal,
+// else a horizontal camera), and measures the scene's per-axis extent there.
+// Throws when the depth has no valid pixel.
+CoarseScene EstimateCoarseScene(const cv::Mat& depth_m, const PinholeCamera& camera, const cv::Mat& objects_mask,
+                                const CoarseSceneOptions& options = {});
+
+}  // namespace spatialpin

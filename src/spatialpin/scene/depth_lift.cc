@@ -1,0 +1,72 @@
+#include "spatialpin/scene/depth_lift.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "spatialpin/mesh/convex_hull.h"
+#include "spatialpin/util/error.h"
+
+namespace spatialpin {
+namespace {
+
+double Median(std::vector<double> v) {
+  auto mid = v.begin() + v.size() / 2;
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace
+
+TriangleMesh DepthLift(const PinholeCamera& camera, const cv::Mat& mask, const cv::Mat& depth_m,
+                       const DepthLiftOptions& opt) {
+  cv::Mat inner = mask;
+  if (opt.erode_px > 0) {
+    cv::erode(mask, inner, cv::getStructuringElement(cv::MORPH_RECT, {2 * opt.erode_px + 1, 2 * opt.erode_px + 1}));
+    if (cv::countNonZero(inner) < 20) inner = mask;
+  }
+  const cv::Rect box = cv::boundingRect(inner);
+  const int stride = std::max(1, static_cast<int>(std::ceil(std::max(box.width, box.height) / double(opt.max_grid))));
+
+  std::vector<double> depths;
+  for (int v = box.y; v < box.y + box.height; ++v)
+    for (int u = box.x; u < box.x + box.width; ++u)
+      if (inner.at<uint8_t>(v, u) && depth_m.at<float>(v, u) > 0) depths.push_back(depth_m.at<float>(v, u));
+  if (depths.size() < 20) throw Error("depth-lift: fewer than 20 mask pixels have valid depth");
+  const double med = Median(depths);
+  std::vector<double> dev(depths.size());
+  for (size_t i = 0; i < depths.size(); ++i) dev[i] = std::abs(depths[i] - med);
+  const double band = std::max(opt.outlier_floor_m, opt.outlier_mads * 1.4826 * Median(dev));
+  auto usable = [&](int u, int v) {
+    const float d = depth_m.at<float>(v, u);
+    return inner.at<uint8_t>(v, u) && d > 0 && std::abs(d - med) <= band;
+  };
+
+  // Visible surface on the sampling grid, plus every border pixel so the rim
+  // (and with it the centre estimate) is not thinned by the stride.
+  std::vector<Eigen::Vector3d> surface, rim;
+  for (int v = box.y; v < box.y + box.height; v += stride)
+    for (int u = box.x; u < box.x + box.width; u += stride)
+      if (usable(u, v)) surface.push_back(camera.BackProject({u, v}, depth_m.at<float>(v, u)));
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(inner.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  for (const auto& c : contours)
+    for (const auto& p : c)
+      if (usable(p.x, p.y)) rim.push_back(camera.BackProject({p.x, p.y}, depth_m.at<float>(p.y, p.x)));
+  if (surface.size() < 4) throw Error("depth-lift: too few valid surface points");
+  if (rim.size() < 4) rim = surface;
+
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  for (const auto& p : rim) center += p;
+  center /= static_cast<double>(rim.size());
+
+  std::vector<Eigen::Vector3d> points = surface;
+  points.insert(points.end(), rim.begin(), rim.end());
+  const size_t n = points.size();
+  for (size_t i = 0; i < n; ++i) points.push_back(2.0 * center - points[i]);
+  return ConvexHull(points);
+}
+
+}  // namespace spatialpin

@@ -1,0 +1,135 @@
+#include "spatialpin/scene/reconstruct.h"
+
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+
+#include "spatialpin/geometry/obb.h"
+#include "spatialpin/mesh/mesh_io.h"
+#include "spatialpin/util/error.h"
+
+namespace spatialpin {
+namespace {
+
+// Moves the mesh so its bounding-box centre is the object-frame origin: the
+// centre the placement puts on the viewing ray.
+TriangleMesh Recentred(TriangleMesh mesh) {
+  const auto [lo, hi] = mesh.Bounds();
+  mesh.Transform(Sim3(1.0, Eigen::Quaterniond::Identity(), -(lo + hi) / 2));
+  return mesh;
+}
+
+struct ObjectMasks {
+  cv::Mat shape;    // occlusion-free
+  cv::Mat visible;  // empty when only one mask is known
+};
+
+ObjectMasks MasksFor(const Frame& frame, int id) {
+  ObjectMasks m;
+  const auto amodal = frame.amodal_masks.find(id);
+  const auto visible = frame.masks.find(id);
+  if (amodal != frame.amodal_masks.end()) {
+    m.shape = amodal->second;
+    if (visible != frame.masks.end()) m.visible = visible->second;
+  } else if (visible != frame.masks.end()) {
+    m.shape = visible->second;
+  }
+  return m;
+}
+
+void ReconstructObject(const Frame& frame, const PinholeCamera& camera, const Rigid3& world_from_camera,
+                       const ReconstructOptions& opt, SceneObject& obj) {
+  const ObjectMasks masks = MasksFor(frame, obj.id);
+  if (masks.shape.empty()) throw Error("no mask (masks/obj_<id>.png) for this object");
+  const int pixels = cv::countNonZero(masks.shape);
+  if (pixels == 0) throw Error("the mask is empty: the object is not in the image");
+  if (pixels < opt.min_mask_pixels)
+    throw Error(fmt::format("the mask has {} pixels, fewer than the {} needed", pixels, opt.min_mask_pixels));
+
+  ObjectObservation obs{camera, masks.shape, masks.visible, frame.depth_m};
+  const auto mesh_it = frame.mesh_paths.find(obj.id);
+  Sim3 camera_from_object;
+  TriangleMesh mesh;
+  if (opt.use_given_meshes && mesh_it != frame.mesh_paths.end()) {
+    mesh = Recentred(ReadMesh(mesh_it->second, MeshUnits::kAuto));
+    obj.mesh_source = "given";
+    const TemplatePose pose = EstimateTemplatePose(mesh, masks.shape, camera, opt.templates);
+    obj.template_match = pose.match;
+    const FitResult fit = FitObject(mesh, pose.hypotheses, 1.0, obs, opt.fit);
+    camera_from_object = fit.camera_from_object;
+    obj.scale_ratio = fit.scale_ratio;
+    obj.scale_iterations = fit.scale_iterations;
+    obj.mask_center_px = fit.placement.mask_center_px;
+    obj.placement_depth_m = fit.placement.depth_m;
+  } else {
+    // Depth-lift meshes come posed in the camera frame: no template search,
+    // no placement; the scale calibration still grows them over occluded parts.
+    const TriangleMesh lifted = DepthLift(camera, masks.visible.empty() ? masks.shape : masks.visible, frame.depth_m, opt.lift);
+    const auto [lo, hi] = lifted.Bounds();
+    camera_from_object = Sim3(1.0, Eigen::Quaterniond::Identity(), (lo + hi) / 2);
+    mesh = Recentred(lifted);
+    obj.mesh_source = "depth-lift";
+    const Placement p = RaycastPlacement(obs);
+    obj.mask_center_px = p.mask_center_px;
+    obj.placement_depth_m = p.depth_m;
+    const ScaleCalibration cal = CalibrateScale(mesh, camera_from_object, obs, opt.fit);
+    obj.scale_ratio = cal.ratio;
+    obj.scale_iterations = cal.iterations;
+  }
+  obj.mesh_world = mesh.Transformed(Sim3(world_from_camera) * camera_from_object);
+  SetAxesFromMesh(obj, opt.seed);
+  obj.ok = true;
+}
+
+}  // namespace
+
+void SetAxesFromMesh(SceneObject& obj, std::uint64_t seed) {
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(obj.mesh_world.vertices.size());
+  for (const auto& v : obj.mesh_world.vertices) points.push_back(v.cast<double>());
+  const ObjectAxes axes = AssignObjectAxes(MinimalObb(points, static_cast<unsigned>(seed)));
+  obj.world_from_object = axes.WorldFromObject();
+  obj.size_m = axes.size;
+  obj.tilt_rad = TiltFromVertical(axes.rotation);
+}
+
+Scene ReconstructScene(const Frame& frame, const ReconstructOptions& opt) {
+  const std::string where = frame.dir.string();
+  if (!frame.camera)
+    throw Error(fmt::format("{}: no camera intrinsics: add camera.json (K or fov_v_deg) or use --intrinsics", where));
+  if (frame.depth_m.empty())
+    throw Error(fmt::format("{}: no metric depth: add depth.png with camera.json's depth_scale_m, or use --depth onnx:MODEL|kserve:URL", where));
+
+  Scene scene;
+  scene.frame_dir = where;
+  scene.camera = *frame.camera;
+
+  cv::Mat objects_mask = cv::Mat::zeros(frame.rgb.size(), CV_8U);
+  for (const auto& [id, m] : frame.masks) objects_mask |= m;
+  for (const auto& [id, m] : frame.amodal_masks) objects_mask |= m;
+  CoarseSceneOptions coarse = opt.coarse;
+  coarse.seed = opt.seed;
+  const CoarseScene cs = EstimateCoarseScene(frame.depth_m, scene.camera, objects_mask, coarse);
+  scene.world_from_camera = cs.world_from_camera;
+  scene.frame_source = cs.frame_source;
+  scene.support_plane = cs.support_plane;
+  scene.scene_min_m = cs.scene_min_m;
+  scene.scene_max_m = cs.scene_max_m;
+
+  for (const FrameObject& fo : frame.objects) {
+    SceneObject obj;
+    obj.id = fo.id;
+    obj.name = fo.name;
+    obj.description = fo.description;
+    try {
+      ReconstructObject(frame, scene.camera, scene.world_from_camera, opt, obj);
+    } catch (const Error& e) {
+      obj.ok = false;
+      obj.failure_reason = e.what();
+      obj.mesh_world = {};
+    }
+    scene.objects.push_back(std::move(obj));
+  }
+  return scene;
+}
+
+}  // namespace spatialpin

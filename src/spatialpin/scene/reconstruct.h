@@ -1,0 +1,34 @@
+#pragma once
+
+#include "spatialpin/scene/depth_lift.h"
+#include "spatialpin/scene/coarse3d.h"
+#include "spatialpin/scene/frame.h"
+#include "spatialpin/scene/object_fit.h"
+#include "spatialpin/scene/scene.h"
+#include "spatialpin/scene/template_pose.h"
+
+namespace spatialpin {
+
+struct ReconstructOptions {
+  CoarseSceneOptions coarse;
+  TemplatePoseOptions templates;
+  FitOptions fit;
+  DepthLiftOptions lift;
+  bool use_given_meshes = true;  // false: depth-lift every object even when a mesh is given
+  int min_mask_pixels = 30;      // smaller masks are too little to reconstruct from
+  std::uint64_t seed = 0;        // OBB search
+};
+
+// Stages 1–7 of the paper's coarse and fine-grained 3D understanding on one
+// frame: scene size and world frame, per-object mesh (given or depth-lift),
+// template pose, raycast placement, scale calibration, minimal OBB and axes.
+// Objects that fail are kept with ok = false and the reason; the others are
+// still produced. Throws only when the frame as a whole cannot be used (no
+// camera, no depth), naming what would provide it.
+Scene ReconstructScene(const Frame& frame, const ReconstructOptions& options = {});
+
+// The object's pose, axes and size from its placed world-frame mesh: minimal
+// OBB, DESIGN.md's axis rule, tilt from world up.
+void SetAxesFromMesh(SceneObject& object, std::uint64_t seed);
+
+}  // namespace spatialpin
