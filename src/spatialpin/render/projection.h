@@ -30,7 +30,8 @@ inline constexpr int32_t kNeedsClipping = INT32_MIN;
 // and an unclipped face lands on the same subpixel.
 inline ScreenVertex SnapHomogeneous(const Eigen::Vector3f& h) {
   if (!(h.z() >= float(kRenderNearPlaneM))) return {kNeedsClipping, 0};
-  const float u = h.x() / h.z(), v = h.y() / h.z();
+  const float inv_z = 1.0f / h.z();
+  const float u = h.x() * inv_z, v = h.y() * inv_z;
   if (!(std::abs(u) <= kGuardBandPx && std::abs(v) <= kGuardBandPx)) return {kNeedsClipping, 0};
   return {SnapToSubpixel(u), SnapToSubpixel(v)};
 }
@@ -38,9 +39,9 @@ inline ScreenVertex SnapHomogeneous(const Eigen::Vector3f& h) {
 // The same for a vertex ClipFace produced: on the clip planes up to rounding,
 // so it is clamped into the guard band rather than rejected.
 inline ScreenVertex SnapClipped(const Eigen::Vector3f& h) {
-  const float z = std::max(h.z(), float(kRenderNearPlaneM));
-  const float u = std::clamp(h.x() / z, -kGuardBandPx, kGuardBandPx);
-  const float v = std::clamp(h.y() / z, -kGuardBandPx, kGuardBandPx);
+  const float inv_z = 1.0f / std::max(h.z(), float(kRenderNearPlaneM));
+  const float u = std::clamp(h.x() * inv_z, -kGuardBandPx, kGuardBandPx);
+  const float v = std::clamp(h.y() * inv_z, -kGuardBandPx, kGuardBandPx);
   return {SnapToSubpixel(u), SnapToSubpixel(v)};
 }
 

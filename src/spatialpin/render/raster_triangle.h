@@ -175,7 +175,7 @@ inline void Or4(uint8_t* row, V4i wa, V4i wb, V4i wc) {
 // loop at all for bounds up to 4 x 4 pixels, which most faces of a
 // template-sized mesh are: there, loop exits are the branch mispredictions
 // that cost the most.
-inline void FillTriangleMaskPadded(ScreenVertex a, ScreenVertex b, ScreenVertex c, int width, int height,
+[[gnu::always_inline]] inline void FillTriangleMaskPadded(ScreenVertex a, ScreenVertex b, ScreenVertex c, int width, int height,
                                    uint8_t* data, size_t stride) {
   using detail::V4i;
   const int32_t extent_x = std::max({a.x, b.x, c.x}) - std::min({a.x, b.x, c.x});
