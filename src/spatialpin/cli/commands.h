@@ -13,5 +13,6 @@ void RegisterSynthCommand(CLI::App& app);
 void RegisterRenderCommand(CLI::App& app);
 void RegisterBenchCommand(CLI::App& app);
 void RegisterEvalCommand(CLI::App& app);
+void RegisterSceneCommand(CLI::App& app);
 
 }  // namespace spatialpin::cli

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   spatialpin::cli::RegisterSynthCommand(app);
   spatialpin::cli::RegisterRenderCommand(app);
+  spatialpin::cli::RegisterSceneCommand(app);
   spatialpin::cli::RegisterBenchCommand(app);
   spatialpin::cli::RegisterEvalCommand(app);
   try {

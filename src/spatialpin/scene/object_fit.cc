@@ -20,7 +20,7 @@ cv::Mat VisibleOrShape(const ObjectObservation& obs) {
 
 // Moves the object along its viewing ray so that the rendered surface meets
 // the measured depth: the centre sits behind the visible surface, not on it.
-void AlignDepth(const RoiView& roi, const TriangleMesh& mesh, Sim3& camera_from_object) {
+void AlignDepth(const RoiView& roi, const MaskMesh& mesh, Sim3& camera_from_object) {
   for (int i = 0; i < 3; ++i) {
     const auto offset = MedianDepthOffset(roi, RenderInRoi(roi, mesh, camera_from_object, true), kDepthClipM);
     if (!offset || std::abs(*offset) < 1e-4) return;
@@ -30,7 +30,7 @@ void AlignDepth(const RoiView& roi, const TriangleMesh& mesh, Sim3& camera_from_
 }
 
 // Silhouette disagreement plus, with depth, the mean truncated depth residual.
-double FitCost(const RoiView& roi, const TriangleMesh& mesh, const Sim3& camera_from_object) {
+double FitCost(const RoiView& roi, const MaskMesh& mesh, const Sim3& camera_from_object) {
   const bool with_depth = !roi.depth_m.empty();
   const RoiRender r = RenderInRoi(roi, mesh, camera_from_object, with_depth);
   double cost = 1.0 - MaskIou(r.mask, roi.shape_mask);
@@ -53,7 +53,7 @@ double FitCost(const RoiView& roi, const TriangleMesh& mesh, const Sim3& camera_
 
 // Deterministic pattern search over a rotation vector (about the object
 // centre, camera frame) and a translation, halving steps when no move helps.
-double RefinePose(const RoiView& roi, const TriangleMesh& mesh, Sim3& camera_from_object, double object_radius) {
+double RefinePose(const RoiView& roi, const MaskMesh& mesh, Sim3& camera_from_object, double object_radius) {
   double best = FitCost(roi, mesh, camera_from_object);
   double rot_step = 8.0 * M_PI / 180.0;
   double trans_step = 0.1 * object_radius;
@@ -137,8 +137,9 @@ double ContourArcLength(const cv::Mat& mask) {
   return best;
 }
 
-ScaleCalibration CalibrateScale(const TriangleMesh& mesh, Sim3& camera_from_object, const ObjectObservation& obs,
+ScaleCalibration CalibrateScale(const TriangleMesh& triangles, Sim3& camera_from_object, const ObjectObservation& obs,
                                 const FitOptions& opt) {
+  const MaskMesh mesh(triangles);
   // Arc lengths are compared at the same resolution, so a larger ROI than the
   // refinement's keeps pixelisation out of the ratio.
   const RoiView roi = MakeRoiView(obs.camera, obs.shape_mask, obs.visible_mask, obs.depth_m, 2 * opt.roi_px, 0.5);
@@ -157,8 +158,9 @@ ScaleCalibration CalibrateScale(const TriangleMesh& mesh, Sim3& camera_from_obje
   return out;
 }
 
-FitResult FitObject(const TriangleMesh& mesh, const std::vector<Eigen::Quaterniond>& rotations, double initial_scale,
-                    const ObjectObservation& obs, const FitOptions& opt) {
+FitResult FitObject(const TriangleMesh& triangles, const std::vector<Eigen::Quaterniond>& rotations,
+                    double initial_scale, const ObjectObservation& obs, const FitOptions& opt) {
+  const MaskMesh mesh(triangles);
   if (rotations.empty()) throw Error("fit: no rotation hypothesis");
   FitResult out;
   out.placement = RaycastPlacement(obs);
@@ -178,12 +180,12 @@ FitResult FitObject(const TriangleMesh& mesh, const std::vector<Eigen::Quaternio
   std::stable_sort(trials.begin(), trials.end(), [](const Trial& a, const Trial& b) { return a.cost < b.cost; });
   if (opt.refine_pose) {
     const int n = std::min<int>(opt.refine_hypotheses, static_cast<int>(trials.size()));
-    for (int i = 0; i < n; ++i) trials[i].cost = RefinePose(roi, mesh, trials[i].pose, initial_scale * Radius(mesh));
+    for (int i = 0; i < n; ++i) trials[i].cost = RefinePose(roi, mesh, trials[i].pose, initial_scale * Radius(triangles));
     std::stable_sort(trials.begin(), trials.begin() + n, [](const Trial& a, const Trial& b) { return a.cost < b.cost; });
   }
   out.camera_from_object = trials.front().pose;
   out.hypothesis = trials.front().index;
-  const ScaleCalibration cal = CalibrateScale(mesh, out.camera_from_object, obs, opt);
+  const ScaleCalibration cal = CalibrateScale(triangles, out.camera_from_object, obs, opt);
   out.scale_ratio = cal.ratio;
   out.scale_iterations = cal.iterations;
   out.final_iou = MaskIou(RenderInRoi(roi, mesh, out.camera_from_object, false).mask, roi.shape_mask);

@@ -37,7 +37,7 @@ struct FitOptions {
   int max_scale_iterations = 10; // the paper calibrates once; we repeat until within tolerance
   double scale_tolerance = 0.01;
   int roi_px = 160;              // ROI side for the refinement renders
-  int refine_hypotheses = 2;
+  int refine_hypotheses = 3;
 };
 
 struct FitResult {

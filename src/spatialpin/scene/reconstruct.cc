@@ -75,18 +75,28 @@ void ReconstructObject(const Frame& frame, const PinholeCamera& camera, const Ri
     obj.scale_ratio = cal.ratio;
     obj.scale_iterations = cal.iterations;
   }
-  obj.mesh_world = mesh.Transformed(Sim3(world_from_camera) * camera_from_object);
-  SetAxesFromMesh(obj, opt.seed);
+  const Sim3 world_from_object = Sim3(world_from_camera) * camera_from_object;
+  obj.mesh_world = mesh.Transformed(world_from_object);
+  // Given meshes have a canonical frame of their own; depth-lift hulls do not.
+  std::optional<Eigen::Matrix3d> canonical;
+  if (obj.mesh_source == "given") canonical = world_from_object.rotation.toRotationMatrix();
+  SetAxesFromMesh(obj, opt.seed, canonical);
   obj.ok = true;
 }
 
 }  // namespace
 
-void SetAxesFromMesh(SceneObject& obj, std::uint64_t seed) {
+void SetAxesFromMesh(SceneObject& obj, std::uint64_t seed, const std::optional<Eigen::Matrix3d>& world_from_mesh,
+                     double slack) {
   std::vector<Eigen::Vector3d> points;
   points.reserve(obj.mesh_world.vertices.size());
   for (const auto& v : obj.mesh_world.vertices) points.push_back(v.cast<double>());
-  const ObjectAxes axes = AssignObjectAxes(MinimalObb(points, static_cast<unsigned>(seed)));
+  OrientedBox box = MinimalObb(points, static_cast<unsigned>(seed));
+  if (world_from_mesh) {
+    const OrientedBox canonical = FitBoxWithAxes(points, *world_from_mesh);
+    if (canonical.Volume() <= slack * box.Volume()) box = canonical;
+  }
+  const ObjectAxes axes = AssignObjectAxes(box);
   obj.world_from_object = axes.WorldFromObject();
   obj.size_m = axes.size;
   obj.tilt_rad = TiltFromVertical(axes.rotation);

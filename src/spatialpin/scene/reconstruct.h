@@ -27,8 +27,15 @@ struct ReconstructOptions {
 // camera, no depth), naming what would provide it.
 Scene ReconstructScene(const Frame& frame, const ReconstructOptions& options = {});
 
-// The object's pose, axes and size from its placed world-frame mesh: minimal
-// OBB, DESIGN.md's axis rule, tilt from world up.
-void SetAxesFromMesh(SceneObject& object, std::uint64_t seed);
+// The object's pose, axes and size from its placed world-frame mesh: the
+// minimal OBB, DESIGN.md's axis rule, tilt from world up. When the mesh comes
+// in a canonical frame (`world_from_mesh_rotation`: a given or reconstructed
+// model's own axes), the box along those axes is kept if it is at most
+// `canonical_volume_slack` times the minimal volume: the minimal box of a cone
+// or a mug leans off its natural axes to save a little volume, which would
+// give the VLM a cone's "width" along a slant.
+void SetAxesFromMesh(SceneObject& object, std::uint64_t seed,
+                     const std::optional<Eigen::Matrix3d>& world_from_mesh_rotation = std::nullopt,
+                     double canonical_volume_slack = 1.25);
 
 }  // namespace spatialpin

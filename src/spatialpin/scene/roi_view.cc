@@ -46,14 +46,14 @@ RoiView MakeRoiView(const PinholeCamera& camera, const cv::Mat& shape_mask, cons
   return v;
 }
 
-RoiRender RenderInRoi(const RoiView& roi, const TriangleMesh& mesh, const Sim3& camera_from_object, bool with_depth) {
+RoiRender RenderInRoi(const RoiView& roi, const MaskMesh& mesh, const Sim3& camera_from_object, bool with_depth) {
   RoiRender out;
   if (!with_depth) {
     RenderMask(mesh, camera_from_object, roi.camera, out.mask);
     return out;
   }
   RenderItem item;
-  item.mesh = &mesh;
+  item.mesh = &mesh.mesh();
   item.camera_from_object = camera_from_object;
   RenderLayers layers;
   layers.depth = true;

@@ -7,6 +7,7 @@
 #include "spatialpin/geometry/camera.h"
 #include "spatialpin/geometry/rigid3.h"
 #include "spatialpin/mesh/triangle_mesh.h"
+#include "spatialpin/render/rasterizer.h"
 
 namespace spatialpin {
 
@@ -33,7 +34,8 @@ struct RoiRender {
   cv::Mat depth;
 };
 
-RoiRender RenderInRoi(const RoiView& roi, const TriangleMesh& mesh, const Sim3& camera_from_object, bool with_depth);
+// `mesh` is prepared once per object: closed meshes skip back faces.
+RoiRender RenderInRoi(const RoiView& roi, const MaskMesh& mesh, const Sim3& camera_from_object, bool with_depth);
 
 double MaskIou(const cv::Mat& a, const cv::Mat& b);
 

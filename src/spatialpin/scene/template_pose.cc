@@ -42,7 +42,7 @@ TemplateRig MakeRig(const TriangleMesh& mesh, int px) {
   return rig;
 }
 
-MaskShape RenderShape(const TriangleMesh& mesh, const TemplateRig& rig, const Eigen::Vector3d& dir, double inplane,
+MaskShape RenderShape(const MaskMesh& mesh, const TemplateRig& rig, const Eigen::Vector3d& dir, double inplane,
                       cv::Mat& buffer) {
   const Sim3 camera_from_object(1.0, CameraFromObjectForView(dir, inplane), {0, 0, rig.distance});
   RenderMask(mesh, camera_from_object, rig.camera, buffer);
@@ -50,7 +50,7 @@ MaskShape RenderShape(const TriangleMesh& mesh, const TemplateRig& rig, const Ei
 }
 
 // Scores candidates in parallel; each worker owns its render buffer.
-void Score(std::vector<Candidate>& cands, const TriangleMesh& mesh, const TemplateRig& rig, const MaskShape& observed,
+void Score(std::vector<Candidate>& cands, const MaskMesh& mesh, const TemplateRig& rig, const MaskShape& observed,
            const TemplateLossWeights& w, int threads) {
   ParallelFor(static_cast<int>(cands.size()), threads, [&](int begin, int end) {
     cv::Mat buffer;
@@ -82,9 +82,9 @@ Eigen::Quaterniond CameraFromObjectForView(const Eigen::Vector3d& view_dir, doub
   return Eigen::Quaterniond(object_from_camera.transpose()).normalized();
 }
 
-TemplatePose EstimateTemplatePose(const TriangleMesh& mesh, const cv::Mat& mask, const PinholeCamera& camera,
+TemplatePose EstimateTemplatePose(const TriangleMesh& triangles, const cv::Mat& mask, const PinholeCamera& camera,
                                   const TemplatePoseOptions& opt) {
-  if (mesh.empty()) throw Error("template pose: the mesh is empty");
+  if (triangles.empty()) throw Error("template pose: the mesh is empty");
   const cv::Moments m = cv::moments(mask, true);
   if (m.m00 < 8) throw Error("template pose: the mask has too few pixels to match");
   // An off-centre object is seen along the ray through its mask centre. Warp
@@ -101,7 +101,8 @@ TemplatePose EstimateTemplatePose(const TriangleMesh& mesh, const cv::Mat& mask,
   MaskShape observed = DescribeMask(rectified);
   if (!observed.valid) observed = DescribeMask(mask);  // larger than the frame once rectified
   if (!observed.valid) throw Error("template pose: the mask has too few pixels to match");
-  const TemplateRig rig = MakeRig(mesh, opt.template_px);
+  const TemplateRig rig = MakeRig(triangles, opt.template_px);
+  const MaskMesh mesh(triangles);
   const std::vector<Eigen::Vector3d> dirs = IcosphereDirections(opt.icosphere_level);
 
   // 1. Render every view once and read its silhouette's orientation.
@@ -111,21 +112,30 @@ TemplatePose EstimateTemplatePose(const TriangleMesh& mesh, const cv::Mat& mask,
     for (int i = begin; i < end; ++i) upright[i] = RenderShape(mesh, rig, dirs[i], 0.0, buffer);
   });
 
-  // 2. Per view, the in-plane angles that turn its major axis onto the
-  // observed one (rolling the camera by theta turns the image by -theta),
-  // both ways round; nearly isotropic silhouettes try a full circle instead.
-  // Scoring these with the full loss finds the in-plane angle without
-  // sweeping it for every view.
+  // 2. Hu moments ignore the in-plane angle: rank the views by them and keep
+  // the best. Per kept view, the in-plane angles that turn its major axis onto
+  // the observed one (rolling the camera by theta turns the image by -theta),
+  // both ways round; nearly round silhouettes have no major axis and try a
+  // circle of angles on fewer views. Scoring these with the full loss finds
+  // the in-plane angle without sweeping it for every view.
+  std::vector<int> order;
+  for (size_t i = 0; i < dirs.size(); ++i)
+    if (upright[i].valid) order.push_back(static_cast<int>(i));
+  const bool round = observed.anisotropy < 0.1;
+  const int keep = std::min<int>(round ? opt.round_views : opt.ranked_views, static_cast<int>(order.size()));
+  std::partial_sort(order.begin(), order.begin() + keep, order.end(), [&](int a, int b) {
+    return HuDistance(observed, upright[a]) < HuDistance(observed, upright[b]);
+  });
   std::vector<Candidate> cands;
-  for (size_t i = 0; i < dirs.size(); ++i) {
-    if (!upright[i].valid) continue;
-    if (observed.anisotropy < 0.1 || upright[i].anisotropy < 0.1) {
-      for (int k = 0; k < opt.inplane_steps; k += 3)
-        cands.push_back({dirs[i], 2.0 * M_PI * k / opt.inplane_steps, static_cast<int>(i), 0.0});
+  for (int k = 0; k < keep; ++k) {
+    const int i = order[k];
+    if (round || upright[i].anisotropy < 0.1) {
+      for (int a = 0; a < opt.inplane_steps; a += 3)
+        cands.push_back({dirs[i], 2.0 * M_PI * a / opt.inplane_steps, i, 0.0});
     } else {
       const double theta = upright[i].orientation - observed.orientation;
-      cands.push_back({dirs[i], theta, static_cast<int>(i), 0.0});
-      cands.push_back({dirs[i], theta + M_PI, static_cast<int>(i), 0.0});
+      cands.push_back({dirs[i], theta, i, 0.0});
+      cands.push_back({dirs[i], theta + M_PI, i, 0.0});
     }
   }
   if (cands.empty()) throw Error("template pose: no view of the mesh renders a silhouette");

@@ -15,9 +15,11 @@ namespace spatialpin {
 struct TemplatePoseOptions {
   int icosphere_level = 3;     // 642 view directions
   int inplane_steps = 36;      // in-plane resolution for round silhouettes (10 degrees); refinement halves it
+  int ranked_views = 200;      // views kept from the Hu ranking for the full loss
+  int round_views = 48;        // the same when the silhouette is nearly round (a circle of angles each)
   int template_px = 128;       // template render size
   bool refine = true;          // finer views and in-plane angles around the argmin
-  int hypotheses = 3;          // distinct rotations kept (plus their mirrors)
+  int hypotheses = 5;          // distinct rotations kept (plus their mirrors)
   double hypothesis_separation_rad = 20.0 * M_PI / 180.0;
   TemplateLossWeights weights;
   int threads = 0;             // 0 = all cores
