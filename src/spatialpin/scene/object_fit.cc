@@ -14,18 +14,30 @@ namespace {
 
 constexpr double kDepthClipM = 0.05;  // residuals beyond this are occluders or mixed pixels
 
+double Radius(const TriangleMesh& mesh) {
+  double r = 0;
+  for (const auto& v : mesh.vertices) r = std::max(r, static_cast<double>(v.norm()));
+  return r;
+}
+
 cv::Mat VisibleOrShape(const ObjectObservation& obs) {
   return obs.visible_mask.empty() ? obs.shape_mask : obs.visible_mask;
 }
 
 // Moves the object along its viewing ray so that the rendered surface meets
 // the measured depth: the centre sits behind the visible surface, not on it.
-void AlignDepth(const RoiView& roi, const MaskMesh& mesh, Sim3& camera_from_object) {
-  for (int i = 0; i < 3; ++i) {
-    const auto offset = MedianDepthOffset(roi, RenderInRoi(roi, mesh, camera_from_object, true), kDepthClipM);
-    if (!offset || std::abs(*offset) < 1e-4) return;
+// Eq. 7 starts it on the surface, up to an object radius away, so the first
+// pass accepts residuals that large; later passes drop occluders and mixed
+// pixels.
+void AlignDepth(const RoiView& roi, const MaskMesh& mesh, Sim3& camera_from_object, double radius_m) {
+  double clip = std::max(kDepthClipM, 2.0 * radius_m);
+  for (int i = 0; i < 4; ++i) {
+    const auto offset = MedianDepthOffset(roi, RenderInRoi(roi, mesh, camera_from_object, true), clip);
+    clip = kDepthClipM;
+    if (!offset) return;
     const Eigen::Vector3d t = camera_from_object.translation;
     camera_from_object.translation = t * ((t.z() + *offset) / t.z());
+    if (std::abs(*offset) < 1e-4) return;
   }
 }
 
@@ -89,12 +101,6 @@ double RefinePose(const RoiView& roi, const MaskMesh& mesh, Sim3& camera_from_ob
   return best;
 }
 
-double Radius(const TriangleMesh& mesh) {
-  double r = 0;
-  for (const auto& v : mesh.vertices) r = std::max(r, static_cast<double>(v.norm()));
-  return r;
-}
-
 }  // namespace
 
 Placement RaycastPlacement(const ObjectObservation& obs) {
@@ -153,7 +159,8 @@ ScaleCalibration CalibrateScale(const TriangleMesh& triangles, Sim3& camera_from
     camera_from_object.scale *= ratio;
     out.ratio *= ratio;
     ++out.iterations;
-    if (opt.align_depth && !roi.depth_m.empty()) AlignDepth(roi, mesh, camera_from_object);
+    if (opt.align_depth && !roi.depth_m.empty())
+      AlignDepth(roi, mesh, camera_from_object, camera_from_object.scale * Radius(triangles));
   }
   return out;
 }
@@ -174,7 +181,7 @@ FitResult FitObject(const TriangleMesh& triangles, const std::vector<Eigen::Quat
   std::vector<Trial> trials;
   for (size_t i = 0; i < rotations.size(); ++i) {
     Sim3 pose(initial_scale, rotations[i], out.placement.center_camera);
-    if (opt.align_depth) AlignDepth(roi, mesh, pose);
+    if (opt.align_depth) AlignDepth(roi, mesh, pose, initial_scale * Radius(triangles));
     trials.push_back({pose, FitCost(roi, mesh, pose), static_cast<int>(i)});
   }
   std::stable_sort(trials.begin(), trials.end(), [](const Trial& a, const Trial& b) { return a.cost < b.cost; });
