@@ -25,6 +25,8 @@ bench::BenchRegistry AllStages() {
   bench::BenchRegistry registry;
   bench::RegisterRenderBenchStages(registry);
   bench::RegisterGeometryBenchStages(registry);
+  bench::RegisterSceneBenchStages(registry);
+  bench::RegisterSynthBenchStages(registry);
   return registry;
 }
 

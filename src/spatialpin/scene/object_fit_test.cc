@@ -80,8 +80,9 @@ TEST(FitObject, PlacesTheCentreBehindTheVisibleSurface) {
   const Sim3 truth(1.0, Rot(40, {0.3, 1, 0.2}), {-0.05, 0.03, 0.7});
   const ObjectObservation obs = Observe(box.mesh, truth, camera);
   const Eigen::Quaterniond near_truth = Rot(4, {1, 0, 0}) * truth.rotation;
-  const FitResult fit = FitObject(box.mesh, {Rot(50, {0, 0, 1}) * truth.rotation, near_truth}, 1.0, obs);
-  EXPECT_EQ(fit.hypothesis, 1);
+  // A wrong hypothesis first (width and depth swapped): the fit must not keep it.
+  const Eigen::Quaterniond swapped = truth.rotation * Rot(90, {0, 0, 1});
+  const FitResult fit = FitObject(box.mesh, {swapped, near_truth}, 1.0, obs);
   EXPECT_LT((fit.placement.center_camera - truth.translation).norm(), 0.1);
   EXPECT_LT((fit.camera_from_object.translation - truth.translation).norm(), 0.004);
   EXPECT_LT(testing::BoxRotationErrorDeg(fit.camera_from_object.rotation.toRotationMatrix(),

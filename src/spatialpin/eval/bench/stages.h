@@ -8,5 +8,7 @@ namespace spatialpin::bench {
 // registers them all.
 void RegisterRenderBenchStages(BenchRegistry& registry);    // render.*
 void RegisterGeometryBenchStages(BenchRegistry& registry);  // geometry.*
+void RegisterSceneBenchStages(BenchRegistry& registry);     // scene.*
+void RegisterSynthBenchStages(BenchRegistry& registry);     // synth.*
 
 }  // namespace spatialpin::bench
