@@ -66,6 +66,14 @@ TriangleMesh DepthLift(const PinholeCamera& camera, const cv::Mat& mask, const c
   points.insert(points.end(), rim.begin(), rim.end());
   const size_t n = points.size();
   for (size_t i = 0; i < n; ++i) points.push_back(2.0 * center - points[i]);
+  if (opt.support_plane_camera) {
+    const Eigen::Vector3d normal = opt.support_plane_camera->head<3>();
+    const double offset = opt.support_plane_camera->w();
+    for (auto& p : points) {
+      const double below = normal.dot(p) + offset;
+      if (below < 0) p -= below * normal;
+    }
+  }
   return ConvexHull(points);
 }
 

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <optional>
+
+#include <Eigen/Core>
 #include <opencv2/core.hpp>
 
 #include "spatialpin/geometry/camera.h"
@@ -9,9 +12,13 @@ namespace spatialpin {
 
 struct DepthLiftOptions {
   int max_grid = 96;          // the mask is sampled on at most max_grid x max_grid pixels
-  int erode_px = 1;           // drop edge pixels, whose depth mixes object and background
+  int erode_px = 0;           // drop edge pixels (real sensors mix object and background there)
   double outlier_mads = 5.0;  // depths further than this many MADs from the median are dropped...
   double outlier_floor_m = 0.03;  // ...but never closer than this
+  // The support plane in camera coordinates (unit normal toward the camera
+  // side, offset): completed points that fall below it are moved onto it, as
+  // nothing of a resting object is under the table.
+  std::optional<Eigen::Vector4d> support_plane_camera;
 };
 
 // Reconstructs an object from its masked metric depth alone, in the camera

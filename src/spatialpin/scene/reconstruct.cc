@@ -36,8 +36,9 @@ ObjectMasks MasksFor(const Frame& frame, int id) {
   return m;
 }
 
-void ReconstructObject(const Frame& frame, const PinholeCamera& camera, const Rigid3& world_from_camera,
-                       const ReconstructOptions& opt, SceneObject& obj) {
+void ReconstructObject(const Frame& frame, const Scene& scene, const ReconstructOptions& opt, SceneObject& obj) {
+  const PinholeCamera& camera = scene.camera;
+  const Rigid3& world_from_camera = scene.world_from_camera;
   const ObjectMasks masks = MasksFor(frame, obj.id);
   if (masks.shape.empty()) throw Error("no mask (masks/obj_<id>.png) for this object");
   const int pixels = cv::countNonZero(masks.shape);
@@ -63,7 +64,12 @@ void ReconstructObject(const Frame& frame, const PinholeCamera& camera, const Ri
   } else {
     // Depth-lift meshes come posed in the camera frame: no template search,
     // no placement; the scale calibration still grows them over occluded parts.
-    const TriangleMesh lifted = DepthLift(camera, masks.visible.empty() ? masks.shape : masks.visible, frame.depth_m, opt.lift);
+    DepthLiftOptions lift = opt.lift;
+    if (scene.support_plane)
+      lift.support_plane_camera = Eigen::Vector4d(scene.support_plane->up_camera.x(), scene.support_plane->up_camera.y(),
+                                                  scene.support_plane->up_camera.z(), scene.support_plane->offset_camera);
+    const TriangleMesh lifted =
+        DepthLift(camera, masks.visible.empty() ? masks.shape : masks.visible, frame.depth_m, lift);
     const auto [lo, hi] = lifted.Bounds();
     camera_from_object = Sim3(1.0, Eigen::Quaterniond::Identity(), (lo + hi) / 2);
     mesh = Recentred(lifted);
@@ -131,7 +137,7 @@ Scene ReconstructScene(const Frame& frame, const ReconstructOptions& opt) {
     obj.name = fo.name;
     obj.description = fo.description;
     try {
-      ReconstructObject(frame, scene.camera, scene.world_from_camera, opt, obj);
+      ReconstructObject(frame, scene, opt, obj);
     } catch (const Error& e) {
       obj.ok = false;
       obj.failure_reason = e.what();
