@@ -14,5 +14,6 @@ void RegisterRenderCommand(CLI::App& app);
 void RegisterBenchCommand(CLI::App& app);
 void RegisterEvalCommand(CLI::App& app);
 void RegisterSceneCommand(CLI::App& app);
+void RegisterImportCommand(CLI::App& app);
 
 }  // namespace spatialpin::cli

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   spatialpin::cli::RegisterSceneCommand(app);
   spatialpin::cli::RegisterBenchCommand(app);
   spatialpin::cli::RegisterEvalCommand(app);
+  spatialpin::cli::RegisterImportCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
