@@ -9,6 +9,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "spatialpin/util/temp_dir_test.h"
+
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
@@ -17,15 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-class CameraJsonTest : public ::testing::Test {
+class CameraJsonTest : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("sp_camera_json_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   fs::path Write(const std::string& text) {
     std::ofstream(dir_ / "camera.json") << text;
     return dir_ / "camera.json";
@@ -40,7 +35,6 @@ class CameraJsonTest : public ::testing::Test {
       EXPECT_THAT(e.what(), HasSubstr(what));
     }
   }
-  fs::path dir_;
 };
 
 TEST_F(CameraJsonTest, ReadsK) {

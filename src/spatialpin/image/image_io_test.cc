@@ -8,6 +8,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "spatialpin/util/temp_dir_test.h"
 #include <opencv2/imgcodecs.hpp>
 
 #include "spatialpin/util/error.h"
@@ -18,17 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-class ImageIoTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("sp_image_io_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
+class ImageIoTest : public testing::TempDirTest {};
 
 // Expects `fn` to throw spatialpin::Error whose message names `path` and contains `what`.
 template <typename Fn>

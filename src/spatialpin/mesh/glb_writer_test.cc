@@ -8,6 +8,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "spatialpin/util/temp_dir_test.h"
+
 #include "spatialpin/mesh/mesh_io.h"
 #include "spatialpin/util/error.h"
 
@@ -17,17 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-class GlbWriterTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("sp_glb_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
+class GlbWriterTest : public testing::TempDirTest {};
 
 TriangleMesh Triangle(float offset, bool colours) {
   TriangleMesh m;

@@ -40,6 +40,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "spatialpin/geometry/obb.h"
+#include "spatialpin/scene/json_read.h"
 
 namespace spatialpin::synth {
 namespace {
@@ -59,21 +60,6 @@ std::string Describe(const SynthObject& o) {
 nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace
-
-nlohmann::json ToJson(const Eigen::MatrixXd& m) {
-  if (m.cols() == 1) {
-    nlohmann::json row = nlohmann::json::array();
-    for (int i = 0; i < m.rows(); ++i) row.push_back(m(i, 0));
-    return row;
-  }
-  nlohmann::json rows = nlohmann::json::array();
-  for (int r = 0; r < m.rows(); ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (int c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 std::vector<ObjectTruth> ComputeTruth(const SynthScene& scene, const SceneRender& exact) {
   std::vector<ObjectTruth> truth;

@@ -38,6 +38,5 @@ std::vector<ObjectTruth> ComputeTruth(const SynthScene& scene, const SceneRender
 nlohmann::json GroundTruthJson(const SynthScene& scene, const std::vector<ObjectTruth>& truth,
                                const SynthOptions& options, uint64_t seed);
 
-nlohmann::json ToJson(const Eigen::MatrixXd& m);  // rows of numbers; a vector is one flat row
 
 }  // namespace spatialpin::synth
