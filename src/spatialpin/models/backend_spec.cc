@@ -1,0 +1,48 @@
+#include "spatialpin/models/backend_spec.h"
+
+#include <cmath>
+#include <cstdlib>
+
+#include <fmt/format.h>
+
+#include "spatialpin/util/error.h"
+
+namespace spatialpin {
+
+BackendSpec ParseBackendSpec(const std::string& spec, const std::string& what) {
+  BackendSpec b;
+  const auto colon = spec.find(':');
+  b.kind = spec.substr(0, colon);
+  const std::string rest = colon == std::string::npos ? "" : spec.substr(colon + 1);
+  auto fail = [&](const std::string& why) {
+    return Error(fmt::format("{} \"{}\": {}", what, spec, why));
+  };
+  if (b.kind == "onnx") {
+    if (rest.empty()) throw fail("expected onnx:PATH to a .onnx model");
+    b.path = rest;
+  } else if (b.kind == "kserve") {
+    const auto hash = rest.rfind('#');
+    if (hash == std::string::npos || hash + 1 == rest.size())
+      throw fail("expected kserve:URL#MODEL, e.g. kserve:http://127.0.0.1:8000#depth");
+    b.url = rest.substr(0, hash);
+    b.model = rest.substr(hash + 1);
+    while (!b.url.empty() && b.url.back() == '/') b.url.pop_back();
+    if (b.url.rfind("http://", 0) != 0 && b.url.rfind("https://", 0) != 0)
+      throw fail("the URL must start with http:// or https://");
+  } else if (b.kind == "fov") {
+    char* end = nullptr;
+    b.value = std::strtod(rest.c_str(), &end);
+    if (rest.empty() || *end != '\0' || !(b.value > 0 && b.value < 180))
+      throw fail("expected fov:DEGREES with 0 < DEGREES < 180");
+  } else if (b.kind == "exif" && colon != std::string::npos) {
+    char* end = nullptr;
+    b.value = std::strtod(rest.c_str(), &end);
+    if (rest.empty() || *end != '\0' || !(b.value > 0 && b.value < 1000))
+      throw fail("expected exif:SENSOR_WIDTH_MM with a positive width in millimetres");
+  } else if (!rest.empty() || b.kind.empty()) {
+    throw fail("unknown backend");
+  }
+  return b;
+}
+
+}  // namespace spatialpin

@@ -1,0 +1,30 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "spatialpin/geometry/camera.h"
+
+namespace spatialpin {
+
+// Metric depth for one image, from whichever backend the user chose.
+class DepthEstimator {
+ public:
+  virtual ~DepthEstimator() = default;
+  // Backend and model, for messages ("onnx depth model a.onnx").
+  virtual std::string Name() const = 0;
+  // CV_32F metres, the size of `bgr`, 0 = invalid. `sensor_depth_m` is the
+  // frame folder's depth (empty when none); `camera` may be null. Throws
+  // spatialpin::Error naming the backend, the model and the problem.
+  virtual cv::Mat Estimate(const cv::Mat& bgr, const cv::Mat& sensor_depth_m, const PinholeCamera* camera) const = 0;
+};
+
+// `spec` is sensor | onnx:PATH | kserve:URL#MODEL. An ONNX model's card is
+// `card_path` when given, else the file beside the model (CardPathFor); a
+// KServe model's card is `card_path` when given, else its input size comes
+// from the server's metadata with metric-depth output in metres.
+std::unique_ptr<DepthEstimator> MakeDepthEstimator(const std::string& spec, const std::string& card_path = "");
+
+}  // namespace spatialpin

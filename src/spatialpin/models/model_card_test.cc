@@ -1,0 +1,102 @@
+#include "spatialpin/models/model_card.h"
+
+#include <gtest/gtest.h>
+
+#include "spatialpin/util/error.h"
+
+namespace spatialpin {
+namespace {
+
+nlohmann::json Card(nlohmann::json output) {
+  return {{"input_width", 4}, {"input_height", 2}, {"output", std::move(output)}};
+}
+
+TEST(ModelCard, ParsesDefaultsAndUnits) {
+  const ModelCard c = ModelCard::FromJson(Card({{"kind", "metric_depth"}, {"units", "mm"}}), "card");
+  EXPECT_EQ(c.input_width, 4);
+  EXPECT_EQ(c.input_height, 2);
+  EXPECT_TRUE(c.rgb);
+  EXPECT_DOUBLE_EQ(c.unit, 0.001);
+  const ModelCard fov = ModelCard::FromJson(Card({{"kind", "fov_v"}}), "card");
+  EXPECT_FALSE(fov.IsDepth());
+  EXPECT_NEAR(fov.unit, M_PI / 180, 1e-15);
+}
+
+TEST(ModelCard, RejectsBadFieldsNamingTheCard) {
+  const auto fails = [](const nlohmann::json& j, const std::string& needle) {
+    try {
+      ModelCard::FromJson(j, "card X");
+      ADD_FAILURE() << "accepted " << j.dump();
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("card X"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  fails({{"input_height", 2}, {"output", {{"kind", "metric_depth"}}}}, "input_width");
+  fails(Card({{"kind", "normals"}}), "output.kind");
+  fails(Card({{"kind", "metric_depth"}, {"units", "deg"}}), "output.units");
+  fails(Card({{"kind", "fov_v"}, {"units", "m"}}), "output.units");
+  nlohmann::json bad_std = Card({{"kind", "metric_depth"}});
+  bad_std["std"] = {1, 0, 1};
+  fails(bad_std, "std");
+  nlohmann::json bad_order = Card({{"kind", "metric_depth"}});
+  bad_order["channel_order"] = "rgba";
+  fails(bad_order, "channel_order");
+  fails(Card({{"kind", "relative_depth"}, {"scale", 0}}), "scale");
+}
+
+TEST(ModelCard, BlobIsReorderedScaledAndNormalised) {
+  nlohmann::json j = Card({{"kind", "metric_depth"}});
+  j["pixel_scale"] = 0.01;
+  j["mean"] = {0.5, 1.0, 1.5};
+  j["std"] = {2.0, 4.0, 0.5};
+  const ModelCard c = ModelCard::FromJson(j, "card");
+  const cv::Mat bgr(4, 8, CV_8UC3, cv::Scalar(30, 20, 10));  // b, g, r
+  const cv::Mat blob = c.MakeInputBlob(bgr);
+  ASSERT_EQ(blob.dims, 4);
+  EXPECT_EQ(blob.size[1], 3);
+  EXPECT_EQ(blob.size[2], 2);
+  EXPECT_EQ(blob.size[3], 4);
+  const float* p = blob.ptr<float>();
+  const int plane = 2 * 4;
+  EXPECT_NEAR(p[0], (0.10 - 0.5) / 2.0, 1e-6);          // r first
+  EXPECT_NEAR(p[plane], (0.20 - 1.0) / 4.0, 1e-6);      // then g
+  EXPECT_NEAR(p[2 * plane], (0.30 - 1.5) / 0.5, 1e-6);  // then b
+}
+
+TEST(ModelCard, OutputKindsBecomeMetresWithInvalidMarked) {
+  const cv::Mat raw = (cv::Mat_<float>(1, 4) << 2.0f, 0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN());
+  const auto depth = [&](const nlohmann::json& out) {
+    return ModelCard::FromJson(Card(out), "card").ToMetricDepth(raw, cv::Size(4, 1));
+  };
+  const cv::Mat metric = depth({{"kind", "metric_depth"}, {"units", "cm"}});
+  EXPECT_FLOAT_EQ(metric.at<float>(0, 0), 0.02f);
+  EXPECT_EQ(metric.at<float>(0, 1), 0.f);
+  EXPECT_EQ(metric.at<float>(0, 2), 0.f);
+  EXPECT_EQ(metric.at<float>(0, 3), 0.f);
+  const cv::Mat inverse = depth({{"kind", "inverse_depth"}, {"scale", 0.5}, {"shift", 0.25}});
+  EXPECT_FLOAT_EQ(inverse.at<float>(0, 0), 1.f / 1.25f);
+  EXPECT_FLOAT_EQ(inverse.at<float>(0, 1), 4.f);  // 1 / 0.25
+  EXPECT_EQ(inverse.at<float>(0, 2), 0.f);        // 1 / -0.25 is behind the camera
+  const cv::Mat relative = depth({{"kind", "relative_depth"}, {"scale", 3}, {"shift", 1}, {"max_depth_m", 5}});
+  EXPECT_EQ(relative.at<float>(0, 0), 0.f);  // 7 m beyond max_depth_m
+  EXPECT_FLOAT_EQ(relative.at<float>(0, 1), 1.f);
+}
+
+TEST(ModelCard, DepthIsResizedToTheImage) {
+  const cv::Mat raw = (cv::Mat_<float>(1, 2) << 1.0f, 0.0f);
+  const cv::Mat d = ModelCard::FromJson(Card({{"kind", "metric_depth"}}), "card").ToMetricDepth(raw, cv::Size(6, 3));
+  ASSERT_EQ(d.size(), cv::Size(6, 3));
+  EXPECT_EQ(d.at<float>(2, 2), 1.f);
+  EXPECT_EQ(d.at<float>(0, 3), 0.f);  // invalid stays invalid, not blended
+}
+
+TEST(ModelCard, FovOutsideRangeIsAnError) {
+  const ModelCard c = ModelCard::FromJson(Card({{"kind", "fov_v"}}), "card");
+  EXPECT_NEAR(c.ToFovRadians(90, "m"), M_PI / 2, 1e-12);
+  EXPECT_THROW(c.ToFovRadians(180, "m"), Error);
+  EXPECT_THROW(c.ToFovRadians(-3, "m"), Error);
+}
+
+}  // namespace
+}  // namespace spatialpin
