@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "spatialpin/geometry/camera.h"
+#include "spatialpin/models/kserve_client.h"
 
 namespace spatialpin {
 
@@ -21,10 +22,19 @@ class DepthEstimator {
   virtual cv::Mat Estimate(const cv::Mat& bgr, const cv::Mat& sensor_depth_m, const PinholeCamera* camera) const = 0;
 };
 
-// `spec` is sensor | onnx:PATH | kserve:URL#MODEL. An ONNX model's card is
-// `card_path` when given, else the file beside the model (CardPathFor); a
-// KServe model's card is `card_path` when given, else its input size comes
-// from the server's metadata with metric-depth output in metres.
-std::unique_ptr<DepthEstimator> MakeDepthEstimator(const std::string& spec, const std::string& card_path = "");
+// How a model backend is reached, beyond its spec.
+struct ModelOptions {
+  // An ONNX model's card is this when given, else the file beside the model
+  // (CardPathFor); a KServe model's card is this when given, else its input
+  // size comes from the server's metadata with the default output (metric
+  // depth in metres, or vertical FOV in degrees).
+  std::string card_path;
+  KServeOptions kserve;  // timeouts and retries for kserve: specs
+};
+
+// `spec` is sensor | onnx:PATH | kserve:URL#MODEL. Model backends load (ONNX)
+// or query the server's metadata (KServe) here, so a bad model or a server
+// that is down fails before any image is processed.
+std::unique_ptr<DepthEstimator> MakeDepthEstimator(const std::string& spec, const ModelOptions& options = {});
 
 }  // namespace spatialpin

@@ -8,12 +8,13 @@
 
 namespace spatialpin {
 
-std::unique_ptr<DepthEstimator> MakeDepthEstimator(const std::string& spec, const std::string& card_path) {
+std::unique_ptr<DepthEstimator> MakeDepthEstimator(const std::string& spec, const ModelOptions& options) {
   const BackendSpec b = ParseBackendSpec(spec, "--depth");
   if (b.kind == "sensor") return std::make_unique<SensorDepth>();
   if (b.kind == "onnx" || b.kind == "kserve")
     return std::make_unique<ModelDepth>(
-        MakeModelRunner(spec, "--depth", card_path, {{"kind", "metric_depth"}, {"units", "m"}}));
+        MakeModelRunner(spec, "--depth", options.card_path, {{"kind", "metric_depth"}, {"units", "m"}},
+                        options.kserve));
   throw Error(fmt::format("--depth \"{}\": expected sensor, onnx:PATH or kserve:URL#MODEL", spec));
 }
 

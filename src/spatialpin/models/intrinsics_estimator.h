@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "spatialpin/geometry/camera.h"
+#include "spatialpin/models/depth_estimator.h"  // ModelOptions
 
 namespace spatialpin {
 
@@ -30,9 +31,8 @@ class IntrinsicsEstimator {
 
 // `spec` is given | fov:DEGREES | exif | onnx:PATH | kserve:URL#MODEL.
 // "given" uses input.given; "fov:60" a fixed vertical FOV; ONNX and KServe
-// models return the vertical FOV (their card, as for MakeDepthEstimator,
-// with fov_v output in degrees by default).
+// models return the vertical FOV (their card as for MakeDepthEstimator).
 std::unique_ptr<IntrinsicsEstimator> MakeIntrinsicsEstimator(const std::string& spec,
-                                                             const std::string& card_path = "");
+                                                             const ModelOptions& options = {});
 
 }  // namespace spatialpin

@@ -11,7 +11,7 @@
 
 namespace spatialpin {
 
-std::unique_ptr<IntrinsicsEstimator> MakeIntrinsicsEstimator(const std::string& spec, const std::string& card_path) {
+std::unique_ptr<IntrinsicsEstimator> MakeIntrinsicsEstimator(const std::string& spec, const ModelOptions& options) {
   const BackendSpec b = ParseBackendSpec(spec, "--intrinsics");
   if (b.kind == "given") return std::make_unique<GivenIntrinsics>();
   if (b.kind == "fov") return std::make_unique<GivenIntrinsics>(b.value * M_PI / 180);
@@ -19,7 +19,8 @@ std::unique_ptr<IntrinsicsEstimator> MakeIntrinsicsEstimator(const std::string& 
     return std::make_unique<ExifIntrinsics>(b.value > 0 ? std::optional<double>(b.value) : std::nullopt);
   if (b.kind == "onnx" || b.kind == "kserve")
     return std::make_unique<ModelFov>(
-        MakeModelRunner(spec, "--intrinsics", card_path, {{"kind", "fov_v"}, {"units", "deg"}}));
+        MakeModelRunner(spec, "--intrinsics", options.card_path, {{"kind", "fov_v"}, {"units", "deg"}},
+                        options.kserve));
   throw Error(fmt::format("--intrinsics \"{}\": expected given, fov:DEG, exif[:SENSOR_WIDTH_MM], onnx:PATH or "
                           "kserve:URL#MODEL",
                           spec));

@@ -211,6 +211,9 @@ TEST(KServeClient, ServerDownIsAConnectionError) {
   const std::string e = ErrorOf([&] { KServeClient(url, "depth", Fast()).CheckReady(); });
   EXPECT_NE(e.find("connection failed"), std::string::npos) << e;
   EXPECT_NE(e.find("/v2/health/ready"), std::string::npos) << e;
+  const std::string made = ErrorOf([&] { MakeDepthEstimator("kserve:" + url + "#depth", {"", Fast()}); });
+  EXPECT_NE(made.find("kserve model depth"), std::string::npos) << made;
+  EXPECT_NE(made.find("3 attempts"), std::string::npos) << made;
 }
 
 TEST(KServeClient, MalformedAndMisshapenRepliesAreClearErrors) {

@@ -43,7 +43,7 @@ TEST(OnnxDepth, CardUnitsApply) {
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "mm.json") << R"({"input_width": 16, "input_height": 12, "channel_order": "bgr",
                                         "output": {"kind": "metric_depth", "units": "mm"}})";
-  const auto est = MakeDepthEstimator(Spec("affine_depth.onnx"), (dir / "mm.json").string());
+  const auto est = MakeDepthEstimator(Spec("affine_depth.onnx"), {(dir / "mm.json").string(), {}});
   const cv::Mat d = est->Estimate(cv::Mat(12, 16, CV_8UC3, cv::Scalar(255, 0, 0)), cv::Mat(), nullptr);
   EXPECT_NEAR(d.at<float>(0, 0), (0.2 * 1 + 1) * 0.001, 1e-7);  // bgr order: blue lands on weight 0.2
 }
@@ -66,7 +66,7 @@ TEST(OnnxDepth, MissingOrCorruptModelIsAClearError) {
   EXPECT_NE(e.find("cannot load"), std::string::npos) << e;
   e = ErrorOf([&] { MakeDepthEstimator("onnx:" + (dir / "absent.onnx").string()); });
   EXPECT_NE(e.find("no model card"), std::string::npos) << e;
-  e = ErrorOf([&] { MakeDepthEstimator("onnx:" + (dir / "absent.onnx").string(), (kData / "affine_depth.json").string()); });
+  e = ErrorOf([&] { MakeDepthEstimator("onnx:" + (dir / "absent.onnx").string(), {(kData / "affine_depth.json").string(), {}}); });
   EXPECT_NE(e.find("no such file"), std::string::npos) << e;
 }
 
