@@ -107,12 +107,12 @@ nlohmann::json GroundTruthJson(const SynthScene& scene, const std::vector<Object
   gt["pitch_deg"] = scene.pitch_rad * kRadToDeg;
   gt["distance_m"] = scene.distance_m;
   gt["camera_height_m"] = -scene.table_z;
-  gt["camera"] = {{"K", ToJson(scene.camera.K())},
+  gt["camera"] = {{"K", ToJson(Eigen::MatrixXd(scene.camera.K()))},
                   {"width", scene.camera.width},
                   {"height", scene.camera.height},
                   {"fov_v_deg", scene.fov_v_rad * kRadToDeg}};
   gt["gravity"] = {{"up_camera", Vec(up_camera)}};
-  gt["world_from_camera"] = {{"matrix", ToJson(scene.world_from_camera.Matrix())},
+  gt["world_from_camera"] = {{"matrix", ToJson(Eigen::MatrixXd(scene.world_from_camera.Matrix()))},
                              {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}},
                              {"translation", Vec(scene.world_from_camera.translation)}};
   gt["table"] = {{"normal_camera", Vec(up_camera)},
@@ -143,8 +143,8 @@ nlohmann::json GroundTruthJson(const SynthScene& scene, const std::vector<Object
     j["mesh_extents_m"] = Vec(o.primitive.extents);
     j["center_world"] = Vec(t.center_world);
     j["center_camera"] = Vec(camera_from_world * t.center_world);
-    j["world_from_object"] = ToJson(o.world_from_object.Matrix());
-    j["camera_from_object"] = ToJson(camera_from_object.Matrix());
+    j["world_from_object"] = ToJson(Eigen::MatrixXd(o.world_from_object.Matrix()));
+    j["camera_from_object"] = ToJson(Eigen::MatrixXd(camera_from_object.Matrix()));
     j["axes"] = {{"x", Vec(t.axes_world.col(0))}, {"y", Vec(t.axes_world.col(1))}, {"z", Vec(t.axes_world.col(2))}};
     j["size_m"] = Vec(t.size_m);
     j["tilt_from_vertical_deg"] = t.tilt_rad * kRadToDeg;
