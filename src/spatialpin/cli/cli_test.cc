@@ -257,6 +257,20 @@ TEST_F(Cli, RenderNamesAMissingSceneJson) {
   EXPECT_FALSE(fs::exists(Root() / "x.png"));
 }
 
+TEST_F(Cli, RenderWritesNeitherIntoTheFrameNorANonPng) {
+  EnsureReconstructed();
+  const fs::path frame = Root() / "synth" / "scene_0000";
+  const std::string base = "render " + Q(frame) + " --gt " + Q(frame / "gt.json") + " -o ";
+  const RunResult into_frame = Run(base + Q(frame / "overlay.png"));
+  EXPECT_EQ(into_frame.code, 1);
+  EXPECT_THAT(into_frame.err, HasSubstr("input frame folder"));
+  EXPECT_FALSE(fs::exists(frame / "overlay.png"));
+  const RunResult jpeg = Run(base + Q(Root() / "overlay.jpg"));
+  EXPECT_EQ(jpeg.code, 1);
+  EXPECT_THAT(jpeg.err, HasSubstr(".png"));
+  EXPECT_FALSE(fs::exists(Root() / "overlay.jpg"));
+}
+
 TEST_F(Cli, SceneRefusesForeignAndInputFolders) {
   EnsureReconstructed();
   const fs::path frame = Root() / "synth" / "scene_0000";

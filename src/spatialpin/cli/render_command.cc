@@ -192,7 +192,11 @@ void CheckOutputPath(const fs::path& out, const fs::path& frame_dir) {
 void RunRender(const RenderArgs& a) {
   const Frame frame = LoadFrame(a.frame);
   CheckOutputPath(a.out, frame.dir);
-  const PosedScene posed = a.scene.empty() ? FromGroundTruth(a.gt, frame) : FromSceneJson(a.scene);
+  PosedScene posed = a.scene.empty() ? FromGroundTruth(a.gt, frame) : FromSceneJson(a.scene);
+  // Overlaid in its id colour, a render stands apart from the image it
+  // covers; in the object's own colours a misplacement would hardly show.
+  if (a.layer == "overlay")
+    for (PosedObject& o : posed.objects) o.mesh.vertex_colors.clear();
   const std::string pose_file = a.scene.empty() ? a.gt : a.scene;
   if (posed.camera.width != frame.rgb.cols || posed.camera.height != frame.rgb.rows)
     throw Error(fmt::format("{}: camera is {}x{} but {}'s image is {}x{}", pose_file, posed.camera.width,
@@ -212,8 +216,12 @@ void RunRender(const RenderArgs& a) {
   nlohmann::json objects = nlohmann::json::array();
   for (const PosedObject& o : posed.objects) objects.push_back(ScoreObject(o, frame, render, posed.camera));
   if (a.json) {
-    const nlohmann::json doc = {{"frame", frame.dir.string()}, {"pose", pose_file},   {"source", a.scene.empty() ? "gt" : "scene"},
-                                {"layer", a.layer},            {"output", a.out},     {"objects", objects}};
+    const nlohmann::json doc = {{"frame", frame.dir.string()},
+                                {"pose", pose_file},
+                                {"source", a.scene.empty() ? "gt" : "scene"},
+                                {"layer", a.layer},
+                                {"output", a.out},
+                                {"objects", objects}};
     std::printf("%s\n", doc.dump(2).c_str());
     return;
   }
