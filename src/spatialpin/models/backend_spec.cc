@@ -39,8 +39,8 @@ BackendSpec ParseBackendSpec(const std::string& spec, const std::string& what) {
     b.value = std::strtod(rest.c_str(), &end);
     if (rest.empty() || *end != '\0' || !(b.value > 0 && b.value < 1000))
       throw fail("expected exif:SENSOR_WIDTH_MM with a positive width in millimetres");
-  } else if (!rest.empty() || b.kind.empty()) {
-    throw fail("unknown backend");
+  } else if (colon != std::string::npos || (b.kind != "sensor" && b.kind != "given" && b.kind != "exif")) {
+    throw fail("unknown backend (expected sensor, given, exif, fov:DEG, onnx:PATH or kserve:URL#MODEL)");
   }
   return b;
 }

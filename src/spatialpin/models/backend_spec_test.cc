@@ -20,7 +20,7 @@ TEST(BackendSpec, ParsesEachKind) {
 }
 
 TEST(BackendSpec, RejectsIncompleteSpecsNamingTheOption) {
-  for (const char* bad : {"onnx:", "kserve:http://h:1", "kserve:ftp://h#m", "fov:200", "fov:x", "exif:-1", "", "x:y"}) {
+  for (const char* bad : {"onnx:", "kserve:http://h:1", "kserve:ftp://h#m", "fov:200", "fov:x", "exif:-1", "", "x:y", "lidar", "sensor:x"}) {
     try {
       ParseBackendSpec(bad, "--depth");
       ADD_FAILURE() << "accepted " << bad;
