@@ -17,11 +17,11 @@ namespace {
 // largest one (e.g. a table seen straight from above).
 std::optional<PlaneFit> FindSupportPlane(std::vector<Eigen::Vector3d> points, const CoarseSceneOptions& opt) {
   std::optional<PlaneFit> largest;
-  for (int attempt = 0; attempt < 3 && points.size() >= 50; ++attempt) {
+  for (int attempt = 0; attempt < 5 && points.size() >= 50; ++attempt) {
     PlaneFitOptions po;
     po.threshold_m = opt.plane_threshold_m;
     po.seed = opt.seed + attempt;
-    po.min_inlier_fraction = 0.1;
+    po.min_inlier_fraction = 0.05;
     po.orient_toward = Eigen::Vector3d::Zero();
     PlaneFit fit;
     try {

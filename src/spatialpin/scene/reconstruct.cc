@@ -77,9 +77,14 @@ void ReconstructObject(const Frame& frame, const Scene& scene, const Reconstruct
     const Placement p = RaycastPlacement(obs);
     obj.mask_center_px = p.mask_center_px;
     obj.placement_depth_m = p.depth_m;
-    const ScaleCalibration cal = CalibrateScale(mesh, camera_from_object, obs, opt.fit);
-    obj.scale_ratio = cal.ratio;
-    obj.scale_iterations = cal.iterations;
+    // Calibrating a hull against the very mask it was lifted from only
+    // measures the outline's raggedness; with an occlusion-free mask beside
+    // the visible one it grows the hull over the hidden parts.
+    if (!masks.visible.empty()) {
+      const ScaleCalibration cal = CalibrateScale(mesh, camera_from_object, obs, opt.fit);
+      obj.scale_ratio = cal.ratio;
+      obj.scale_iterations = cal.iterations;
+    }
   }
   const Sim3 world_from_object = Sim3(world_from_camera) * camera_from_object;
   obj.mesh_world = mesh.Transformed(world_from_object);
