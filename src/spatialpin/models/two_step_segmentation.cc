@@ -68,20 +68,6 @@ bool Occludes(const cv::Mat& other, const cv::Mat& object, const cv::Mat& depth_
   return z_other > 0 && z_object > 0 && z_other < z_object;
 }
 
-// Far end of the object's visible depth (95th percentile), with the
-// segmenter-like margin of 2 %.
-float FarDepth(const cv::Mat& depth_m, const cv::Mat& mask) {
-  std::vector<float> z;
-  for (int v = 0; v < mask.rows; ++v) {
-    for (int u = 0; u < mask.cols; ++u) {
-      if (mask.at<uchar>(v, u) && depth_m.at<float>(v, u) > 0) z.push_back(depth_m.at<float>(v, u));
-    }
-  }
-  if (z.empty()) return 0.0f;
-  std::nth_element(z.begin(), z.begin() + z.size() * 95 / 100, z.end());
-  return z[z.size() * 95 / 100] * 1.02f;
-}
-
 void CheckInput(const TwoStepInput& input) {
   if (input.bgr.empty() || input.bgr.type() != CV_8UC3) throw Error("two-step segmentation: image must be 8-bit BGR");
   if (!input.depth_m.empty()) {
@@ -105,26 +91,36 @@ cv::Mat PlaneFillDepth(const cv::Mat& depth_m, const cv::Mat& mask, const Pinhol
   return out;
 }
 
-cv::Mat DiffuseFillDepth(const cv::Mat& depth_m, const cv::Mat& mask, const PinholeCamera& camera,
-                         const Plane& plane, float max_depth_m) {
-  // Invalid pixels (e.g. beyond the table) must not pull the fill toward the
-  // camera: they enter the diffusion as the farthest valid depth.
-  double max_depth = 0;
-  cv::minMaxLoc(depth_m, nullptr, &max_depth);
-  cv::Mat source = depth_m.clone();
-  source.setTo(max_depth, depth_m <= 0);
-  cv::Mat filled;
-  cv::inpaint(source, mask, filled, 5.0, cv::INPAINT_NS);  // Telea overshoots on float depth
-  cv::Mat out = depth_m.clone();
+cv::Mat ContinueObjectDepth(const cv::Mat& depth_m, const cv::Mat& mask, const cv::Mat& object_mask,
+                            const PinholeCamera& camera, const Plane& plane) {
+  cv::Mat out = PlaneFillDepth(depth_m, mask, camera, plane);
+  if (cv::countNonZero(object_mask) == 0) return out;
+  // Shape continuation: the object's indicator, inpainted, continues its
+  // silhouette's edges through the hole.
+  cv::Mat indicator, continued;
+  object_mask.convertTo(indicator, CV_32F, 1.0 / 255.0);
+  cv::inpaint(indicator, mask, continued, 5.0, cv::INPAINT_NS);  // Telea overshoots on float images
+  // Objects are (nearly) convex: the continuation stays in the visible
+  // part's convex hull.
+  std::vector<cv::Point> points, hull;
+  cv::findNonZero(object_mask, points);
+  cv::convexHull(points, hull);
+  cv::Mat inside_hull = cv::Mat::zeros(object_mask.size(), CV_8UC1);
+  cv::fillConvexPoly(inside_hull, hull, cv::Scalar(255));
+  // Depth of the nearest visible object pixel.
+  cv::Mat distance, labels;
+  cv::distanceTransform(~object_mask, distance, labels, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
+  std::vector<float> label_depth(object_mask.total() + 1, 0.0f);
+  for (int v = 0; v < object_mask.rows; ++v) {
+    for (int u = 0; u < object_mask.cols; ++u) {
+      if (object_mask.at<uchar>(v, u)) label_depth[labels.at<int>(v, u)] = depth_m.at<float>(v, u);
+    }
+  }
   for (int v = 0; v < out.rows; ++v) {
     for (int u = 0; u < out.cols; ++u) {
-      if (!mask.at<uchar>(v, u)) continue;
-      const float table = PlaneDepth(camera, plane, u, v);
-      float z = filled.at<float>(v, u);
-      // Beyond the object's depth is what lies behind it: the table, as the
-      // diffusion's blend toward it would otherwise grow the object.
-      if (table > 0 && (z > table || z > max_depth_m)) z = table;
-      out.at<float>(v, u) = z;
+      if (!mask.at<uchar>(v, u) || !inside_hull.at<uchar>(v, u) || continued.at<float>(v, u) <= 0.5f) continue;
+      const float z = label_depth[labels.at<int>(v, u)];
+      if (z > 0) out.at<float>(v, u) = z;
     }
   }
   return out;
@@ -183,10 +179,10 @@ TwoStepResult SegmentOcclusionFree(const TwoStepInput& input, const Segmenter& s
     s.inpainted_bgr = inpainter.Inpaint(input.bgr, s.inpaint_mask);
     if (has_depth) {
       // Behind the removed objects is the table, except where they stood in
-      // front of this object: there its depth continues.
+      // front of this object: there its shape and depth continue.
       const cv::Mat behind = PlaneFillDepth(input.depth_m, s.inpaint_mask, *input.camera, *result.support_plane);
-      s.inpainted_depth_m = DiffuseFillDepth(behind, occluders, *input.camera, *result.support_plane,
-                                             FarDepth(input.depth_m, s.occluded_mask));
+      s.inpainted_depth_m =
+          ContinueObjectDepth(behind, occluders, s.occluded_mask, *input.camera, *result.support_plane);
     }
     std::optional<cv::Rect> box = o.box;
     if (box) {

@@ -60,16 +60,16 @@ struct TwoStepResult {
 //  - PlaneFillDepth: each masked pixel takes the depth where its ray meets
 //    the support plane (0 when the ray misses it) — what lies behind removed
 //    objects is the table. Used for the background depth.
-//  - DiffuseFillDepth: Navier–Stokes diffusion of the surrounding depth into the
-//    mask; filled pixels farther than `max_depth_m` or below the support
-//    plane take the plane's depth instead. Used for each object's second
-//    step over the region its occluders covered, with `max_depth_m` the far
-//    end of the object's visible depth: the object's own depth continues
-//    into that region (a plane fill would cut it at the occluder's edge)
-//    while the blend toward the table behind does not grow it.
+//  - ContinueObjectDepth: in the region an object's occluders covered, the
+//    object's silhouette is continued (its 0/1 indicator inpainted by
+//    Navier–Stokes, > 0.5 inside, and within the convex hull of its visible
+//    part, as objects are nearly convex) and those pixels take the depth of the
+//    nearest visible object pixel; the rest of the region is plane-filled.
+//    Used for each object's second step: a plane fill alone would cut the
+//    object at its occluder's edge.
 cv::Mat PlaneFillDepth(const cv::Mat& depth_m, const cv::Mat& mask, const PinholeCamera& camera, const Plane& plane);
-cv::Mat DiffuseFillDepth(const cv::Mat& depth_m, const cv::Mat& mask, const PinholeCamera& camera,
-                         const Plane& plane, float max_depth_m);
+cv::Mat ContinueObjectDepth(const cv::Mat& depth_m, const cv::Mat& mask, const cv::Mat& object_mask,
+                            const PinholeCamera& camera, const Plane& plane);
 
 // Runs Eq. 1 for every object. With depth, the support plane is fitted once
 // and given to the segmenter in both steps. An other object is an occluder
