@@ -23,6 +23,12 @@ struct Component {
   int area = 0;
   cv::Rect bounds;  // image coordinates
   double depth_min = 0, depth_max = 0, depth_median = 0;
+  int border_px = 0, leak_px = 0;  // on the box's edge; of those, continuing outside it
+  // Another object entering the box is cut by its edge and continues beyond
+  // it; the object itself ends inside its own box.
+  double Score(const cv::Rect& box) const {
+    return BoxIoU(bounds, box) * (border_px > 0 ? 1.0 - double(leak_px) / border_px : 1.0);
+  }
 };
 
 }  // namespace
@@ -72,17 +78,16 @@ cv::Mat BoxDepthSegmenter::Segment(const cv::Mat& bgr, const SegmentPrompt& prom
                                                               options_.plane_stride_px))
                           .OrientedToward(Eigen::Vector3d::Zero());
 
+  auto is_above = [&](int u, int v) {
+    const float z = depth.at<float>(v, u);
+    if (!(z > 0) || !std::isfinite(z)) return false;
+    return plane.SignedDistance(camera.BackProject({double(u), double(v)}, z)) > options_.min_height_m;
+  };
+  auto tolerance = [&](float z) { return std::max(options_.step_abs_m, options_.step_rel * z); };
   // Candidate pixels: valid depth, above the plane.
   cv::Mat above = cv::Mat::zeros(box.size(), CV_8UC1);
   for (int y = 0; y < box.height; ++y) {
-    for (int x = 0; x < box.width; ++x) {
-      const int u = box.x + x, v = box.y + y;
-      const float z = depth.at<float>(v, u);
-      if (!(z > 0) || !std::isfinite(z)) continue;
-      if (plane.SignedDistance(camera.BackProject({double(u), double(v)}, z)) > options_.min_height_m) {
-        above.at<uchar>(y, x) = 1;
-      }
-    }
+    for (int x = 0; x < box.width; ++x) above.at<uchar>(y, x) = is_above(box.x + x, box.y + y);
   }
 
   // Depth-connected components (4-neighbourhood) by flood fill.
@@ -106,10 +111,16 @@ cv::Mat BoxDepthSegmenter::Segment(const cv::Mat& bgr, const SegmentPrompt& prom
         depths.push_back(z);
         xmin = std::min(xmin, p.x), xmax = std::max(xmax, p.x);
         ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
-        const double tol = std::max(options_.step_abs_m, options_.step_rel * z);
+        const double tol = tolerance(z);
         for (const cv::Point d : {cv::Point(1, 0), cv::Point(-1, 0), cv::Point(0, 1), cv::Point(0, -1)}) {
           const cv::Point q = p + d;
-          if (q.x < 0 || q.y < 0 || q.x >= box.width || q.y >= box.height) continue;
+          if (q.x < 0 || q.y < 0 || q.x >= box.width || q.y >= box.height) {
+            const int u = box.x + q.x, v = box.y + q.y;
+            if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) continue;
+            ++c.border_px;
+            if (is_above(u, v) && std::abs(depth.at<float>(v, u) - z) < tol) ++c.leak_px;
+            continue;
+          }
           if (!above.at<uchar>(q) || labels.at<int>(q)) continue;
           if (std::abs(depth.at<float>(box.y + q.y, box.x + q.x) - z) >= tol) continue;
           labels.at<int>(q) = c.label;
@@ -127,14 +138,15 @@ cv::Mat BoxDepthSegmenter::Segment(const cv::Mat& bgr, const SegmentPrompt& prom
   if (components.empty()) return mask;
 
   // The object fills its box: pick the component whose bounds fill it best
-  // (ties to the larger), then add components at its depth that fill it more.
+  // and that ends inside it (ties to the larger), then add components at its
+  // depth that fill it more.
   std::sort(components.begin(), components.end(), [](const Component& a, const Component& b) { return a.area > b.area; });
   const auto primary = std::max_element(components.begin(), components.end(), [&](const Component& a, const Component& b) {
-    return BoxIoU(a.bounds, box) < BoxIoU(b.bounds, box);
+    return a.Score(box) < b.Score(box);
   });
   std::vector<int> chosen{primary->label};
   cv::Rect bounds = primary->bounds;
-  const double tol = std::max(options_.step_abs_m, options_.step_rel * primary->depth_median);
+  const double tol = tolerance(float(primary->depth_median));
   for (const Component& c : components) {
     if (c.label == primary->label) continue;
     if (c.depth_median < primary->depth_min - tol || c.depth_median > primary->depth_max + tol) continue;
