@@ -40,6 +40,27 @@ TEST(BoxDepthSegmenter, OccluderWithinItsBox) {
   EXPECT_GT(MaskIoU(BoxDepthSegmenter().Segment(s.bgr, prompt), s.occluder_mask), 0.99);
 }
 
+// A post in front splits the object in two and crosses its whole box: the
+// post continues beyond the box, so it is not the object; both halves are.
+TEST(BoxDepthSegmenter, SplitObjectBehindAPostThatLeavesTheBox) {
+  FrontoScene s;
+  s.depth_m(s.occluder).setTo(2.0f);  // no other occluder
+  s.depth_m(s.occluder & s.object).setTo(1.5f);
+  const cv::Rect post(120, 40, 30, 120);
+  s.depth_m(post).setTo(1.0f);
+  cv::Mat post_mask = cv::Mat::zeros(s.bgr.size(), CV_8UC1);
+  post_mask(post).setTo(255);
+  const cv::Mat visible = s.object_amodal & ~post_mask;
+  SegmentPrompt prompt;
+  prompt.box = s.object;
+  prompt.depth_m = s.depth_m;
+  prompt.camera = s.camera;
+  prompt.support_plane = Plane{{0, 0, -1}, 2.0};
+  const cv::Mat mask = BoxDepthSegmenter().Segment(s.bgr, prompt);
+  EXPECT_GT(MaskIoU(mask, visible), 0.99);
+  EXPECT_EQ(cv::countNonZero(mask & post_mask), 0);
+}
+
 TEST(BoxDepthSegmenter, NothingAboveThePlaneIsEmpty) {
   FrontoScene s;
   SegmentPrompt prompt;
