@@ -52,15 +52,41 @@ TriangleMesh DepthLift(const PinholeCamera& camera, const cv::Mat& mask, const c
       if (usable(u, v)) surface.push_back(camera.BackProject({u, v}, depth_m.at<float>(v, u)));
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(inner.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  // On a smooth body the depth falls off like sqrt(distance) toward the true
+  // silhouette, so the border pixel is seen in front of it. Each rim depth is
+  // extrapolated half a pixel outward under that profile from the pixel
+  // itself and one 2 px further in (along the distance transform's gradient).
+  cv::Mat inside_distance;
+  cv::distanceTransform(inner, inside_distance, cv::DIST_L2, 5);
+  std::vector<Eigen::Vector3d> rim_corrected;
   for (const auto& c : contours)
-    for (const auto& p : c)
-      if (usable(p.x, p.y)) rim.push_back(camera.BackProject({p.x, p.y}, depth_m.at<float>(p.y, p.x)));
+    for (const auto& p : c) {
+      if (!usable(p.x, p.y)) continue;
+      const double z1 = depth_m.at<float>(p.y, p.x);
+      rim.push_back(camera.BackProject({p.x, p.y}, z1));
+      const int x0 = std::clamp(p.x - 1, 0, inner.cols - 1), x1 = std::clamp(p.x + 1, 0, inner.cols - 1);
+      const int y0 = std::clamp(p.y - 1, 0, inner.rows - 1), y1 = std::clamp(p.y + 1, 0, inner.rows - 1);
+      Eigen::Vector2d g(inside_distance.at<float>(p.y, x1) - inside_distance.at<float>(p.y, x0),
+                        inside_distance.at<float>(y1, p.x) - inside_distance.at<float>(y0, p.x));
+      double z_rim = z1;
+      if (g.norm() > 1e-6) {
+        g.normalize();
+        const int qx = static_cast<int>(std::lround(p.x + 2.0 * g.x())), qy = static_cast<int>(std::lround(p.y + 2.0 * g.y()));
+        if (qx >= 0 && qy >= 0 && qx < inner.cols && qy < inner.rows && usable(qx, qy)) {
+          const double z2 = depth_m.at<float>(qy, qx);
+          // sqrt profile through (0.5 px, z1) and (2.5 px, z2), evaluated at 0 px.
+          const double slope = (z1 - z2) / (std::sqrt(2.5) - std::sqrt(0.5));
+          if (slope > 0) z_rim = z1 + std::min(slope * std::sqrt(0.5), opt.outlier_floor_m);
+        }
+      }
+      rim_corrected.push_back(camera.BackProject({p.x, p.y}, z_rim));
+    }
   if (surface.size() < 4) throw Error("depth-lift: too few valid surface points");
-  if (rim.size() < 4) rim = surface;
+  if (rim.size() < 4) rim = rim_corrected = surface;
 
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
-  for (const auto& p : rim) center += p;
-  center /= static_cast<double>(rim.size());
+  for (const auto& p : rim_corrected) center += p;
+  center /= static_cast<double>(rim_corrected.size());
 
   std::vector<Eigen::Vector3d> points = surface;
   points.insert(points.end(), rim.begin(), rim.end());

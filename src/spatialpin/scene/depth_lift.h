@@ -25,7 +25,9 @@ struct DepthLiftOptions {
 // frame: the visible surface points, completed behind by central symmetry
 // about the object's centre (estimated as the mean of the visible rim, the
 // points on the mask's border, which for a centrally symmetric body surround
-// its centre), meshed as their closed convex hull. Throws spatialpin::Error
+// its centre; each rim depth is first extrapolated to the true silhouette,
+// which a smooth body's border pixel sees in front of), meshed as their
+// closed convex hull. Throws spatialpin::Error
 // when the mask has too few pixels with valid depth.
 TriangleMesh DepthLift(const PinholeCamera& camera, const cv::Mat& mask, const cv::Mat& depth_m,
                        const DepthLiftOptions& options = {});

@@ -44,10 +44,10 @@ TEST(DepthLift, BoxIsCompletedBySymmetry) {
   EXPECT_NEAR(m.Volume(), 0.12 * 0.08 * 0.06, 0.25 * 0.12 * 0.08 * 0.06);
 }
 
-TEST(DepthLift, SphereIsClosedAndCentredLaterally) {
-  // A smooth rim is seen slightly in front of the true silhouette generator,
-  // so the depth of a sphere's centre is underestimated by a few millimetres
-  // per pixel of curvature; laterally it is exact.
+TEST(DepthLift, SphereRimIsExtrapolatedToItsSilhouette) {
+  // A smooth rim is seen in front of the true silhouette generator; the
+  // sqrt-profile extrapolation of the rim depth brings the centre back to
+  // within a few millimetres (without it, ~2 cm short for this 20 px sphere).
   const PinholeCamera camera = PinholeCamera::FromVerticalFov(0.9, 320, 240);
   const Eigen::Vector3d c(0.05, -0.02, 0.6);
   const double r = 0.05;
@@ -59,8 +59,8 @@ TEST(DepthLift, SphereIsClosedAndCentredLaterally) {
   const auto [lo, hi] = m.Bounds();
   const Eigen::Vector3d mid = (lo + hi) / 2;
   EXPECT_LT((mid - c).head<2>().norm(), 0.003);
-  EXPECT_LT(std::abs(mid.z() - c.z()), 0.03);
-  for (int a = 0; a < 2; ++a) EXPECT_NEAR(hi[a] - lo[a], 2 * r, 0.25 * r) << a;
+  EXPECT_LT(std::abs(mid.z() - c.z()), 0.008);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(hi[a] - lo[a], 2 * r, 0.25 * r) << a;
 }
 
 TEST(DepthLift, TooFewPixelsIsAnError) {
