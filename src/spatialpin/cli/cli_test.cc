@@ -312,3 +312,36 @@ TEST_F(Cli, SynthIsDeterministic) {
 }
 
 }  // namespace
+
+namespace {
+
+// Masks from box prompts: the frame keeps its boxes (objects.json) but loses
+// its masks; `scene --segmenter box-depth` segments, runs the two-step
+// occlusion-free segmentation, writes each step, and reconstructs.
+TEST_F(Cli, SceneSegmentsFromBoxPromptsWithTheTwoStepSegmentation) {
+  const fs::path synth = Root() / "boxes_synth";
+  const RunResult s = Run("synth --scenes 1 --seed 11 --width 320 --height 240 --min-objects 3 -o " + Q(synth));
+  ASSERT_EQ(s.code, 0) << s.err;
+  const fs::path frame = synth / "scene_0000";
+  fs::remove_all(frame / "masks");
+  fs::remove_all(frame / "masks_amodal");
+  const fs::path out = Root() / "boxes_pred";
+  const RunResult r = Run("scene " + Q(frame) + " -o " + Q(out) + " --segmenter box-depth");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"background.png", "background_depth.png", "background_mask.png"})
+    EXPECT_TRUE(fs::exists(out / "segmentation" / f)) << f;
+  for (const char* d : {"occluded", "inpaint_masks", "inpainted", "occlusion_free"})
+    EXPECT_TRUE(fs::exists(out / "segmentation" / d / "obj_0.png")) << d;
+
+  const RunResult eval = Run("eval scene --json --gt " + Q(frame / "gt.json") + " --pred " + Q(out / "scene.json"));
+  ASSERT_EQ(eval.code, 0) << eval.err;
+  const auto report = nlohmann::json::parse(eval.out);
+  EXPECT_EQ(report["counts"]["failed"], 0);
+  EXPECT_LT(report["summary"]["center_err_m"]["median"].get<double>(), 0.02);
+
+  const RunResult bad = Run("scene " + Q(frame) + " -o " + Q(Root() / "boxes_bad") + " --segmenter sam");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_THAT(bad.err, HasSubstr("--segmenter 'sam'"));
+}
+
+}  // namespace

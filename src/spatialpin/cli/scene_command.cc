@@ -10,6 +10,7 @@
 #include "spatialpin/geometry/world_frame.h"
 #include "spatialpin/reason/scene_outputs.h"
 #include "spatialpin/scene/frame.h"
+#include "spatialpin/scene/perception.h"
 #include "spatialpin/scene/reconstruct.h"
 #include "spatialpin/scene/scene_json.h"
 #include "spatialpin/util/error.h"
@@ -21,6 +22,8 @@ void RegisterSceneCommand(CLI::App& app) {
     std::string frame, out, shot_angle;
     bool json = false, depth_lift = false, force = false;
     ReconstructOptions opt;
+    PerceptionOptions perception;
+    bool one_step = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -37,6 +40,14 @@ void RegisterSceneCommand(CLI::App& app) {
   cmd->add_option("--template-gamma", a->opt.templates.weights.gamma, "Weight of the silhouette IoU term");
   cmd->add_option("--threads", a->opt.templates.threads, "Threads for template matching (0 = all cores)");
   cmd->add_option("--seed", a->opt.seed, "Seed for RANSAC and the OBB search");
+  cmd->add_option("--depth", a->perception.depth, "Depth backend: sensor (depth.png) | onnx:MODEL.onnx | kserve:URL#MODEL");
+  cmd->add_option("--intrinsics", a->perception.intrinsics,
+                  "Camera backend: given (camera.json) | fov:DEG | exif | onnx:MODEL.onnx | kserve:URL#MODEL");
+  cmd->add_option("--model-card", a->perception.models.card_path, "JSON model card for an onnx:/kserve: backend");
+  cmd->add_option("--segmenter", a->perception.segmenter,
+                  "Masks: files (masks/) | box-depth | grabcut, prompted by objects.json boxes");
+  cmd->add_flag("--one-step", a->one_step, "With a segmenter: skip the two-step occlusion-free segmentation");
+  cmd->add_option("--inpainter", a->perception.inpainter, "Inpainting for the two-step segmentation: telea | navier-stokes");
   cmd->add_flag("--force", a->force, "Write into a non-empty output folder");
   cmd->add_flag("--json", a->json, "Print the scene as JSON");
   cmd->callback([a] {
@@ -46,8 +57,10 @@ void RegisterSceneCommand(CLI::App& app) {
         throw Error(fmt::format("--shot-angle '{}': expected horizontal, top-down or bottom-up", a->shot_angle));
     }
     a->opt.use_given_meshes = !a->depth_lift;
-    const Frame frame = LoadFrame(a->frame);
+    Frame frame = LoadFrame(a->frame);
     PrepareOutputDir(a->out, "scene.json", a->force, a->frame);
+    a->perception.two_step = !a->one_step;
+    ApplyPerception(frame, a->perception, std::filesystem::path(a->out) / "segmentation");
     Scene scene = ReconstructScene(frame, a->opt);
     WriteSceneOutputs(scene, frame.rgb, a->out);
     int ok = 0;
