@@ -9,6 +9,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "spatialpin/util/expect_error_test.h"
+
 #include "spatialpin/util/temp_dir_test.h"
 #include <opencv2/imgcodecs.hpp>
 
@@ -22,17 +24,7 @@ using ::testing::HasSubstr;
 
 class ImageIoTest : public testing::TempDirTest {};
 
-// Expects `fn` to throw spatialpin::Error whose message names `path` and contains `what`.
-template <typename Fn>
-void ExpectError(Fn fn, const fs::path& path, const std::string& what) {
-  try {
-    fn();
-    FAIL() << "no error for " << path;
-  } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr(path.string()));
-    EXPECT_THAT(e.what(), HasSubstr(what));
-  }
-}
+using testing::ExpectErrorNaming;
 
 cv::Mat Gradient(int w, int h) {
   cv::Mat bgr(h, w, CV_8UC3);
@@ -70,13 +62,13 @@ TEST_F(ImageIoTest, GreyAndRgbaBecomeBgr) {
 }
 
 TEST_F(ImageIoTest, RgbErrorsNameTheFile) {
-  ExpectError([&] { ReadRgb(dir_ / "none.png"); }, dir_ / "none.png", "does not exist");
+  ExpectErrorNaming([&] { ReadRgb(dir_ / "none.png"); }, dir_ / "none.png", "does not exist");
   std::ofstream(dir_ / "empty.png").close();
-  ExpectError([&] { ReadRgb(dir_ / "empty.png"); }, dir_ / "empty.png", "empty");
+  ExpectErrorNaming([&] { ReadRgb(dir_ / "empty.png"); }, dir_ / "empty.png", "empty");
   std::ofstream(dir_ / "junk.png") << "this is not a png";
-  ExpectError([&] { ReadRgb(dir_ / "junk.png"); }, dir_ / "junk.png", "corrupt");
+  ExpectErrorNaming([&] { ReadRgb(dir_ / "junk.png"); }, dir_ / "junk.png", "corrupt");
   WriteRgb(dir_ / "small.png", Gradient(8, 6));
-  ExpectError([&] { ReadRgb(dir_ / "small.png", cv::Size(16, 12)); }, dir_ / "small.png", "8x6 but 16x12");
+  ExpectErrorNaming([&] { ReadRgb(dir_ / "small.png", cv::Size(16, 12)); }, dir_ / "small.png", "8x6 but 16x12");
 }
 
 TEST_F(ImageIoTest, Depth16PngScalesToMetres) {
@@ -105,16 +97,16 @@ TEST_F(ImageIoTest, Depth16PngWriteRoundsAndRejectsOverflow) {
   EXPECT_EQ(raw.at<uint16_t>(1, 0), 500);
   EXPECT_EQ(raw.at<uint16_t>(1, 2), 1234);
   d.at<float>(1, 1) = 70.f;  // 70000 mm does not fit 16 bits
-  ExpectError([&] { WriteDepthPng16(dir_ / "far.png", d, 0.001); }, dir_ / "far.png", "exceeds the 16-bit range");
+  ExpectErrorNaming([&] { WriteDepthPng16(dir_ / "far.png", d, 0.001); }, dir_ / "far.png", "exceeds the 16-bit range");
   EXPECT_FALSE(fs::exists(dir_ / "far.png"));
 }
 
 TEST_F(ImageIoTest, DepthPngWrongBitDepthIsAnError) {
   cv::imwrite((dir_ / "d8.png").string(), cv::Mat(3, 3, CV_8U, cv::Scalar(9)));
-  ExpectError([&] { ReadDepthPng16(dir_ / "d8.png", 0.001); }, dir_ / "d8.png", "16-bit single-channel, got 8-bit 1-channel");
+  ExpectErrorNaming([&] { ReadDepthPng16(dir_ / "d8.png", 0.001); }, dir_ / "d8.png", "16-bit single-channel, got 8-bit 1-channel");
   cv::imwrite((dir_ / "d3.png").string(), cv::Mat(3, 3, CV_16UC3, cv::Scalar(9, 9, 9)));
-  ExpectError([&] { ReadDepthPng16(dir_ / "d3.png", 0.001); }, dir_ / "d3.png", "16-bit 3-channel");
-  ExpectError([&] { ReadDepth(dir_ / "d.exr", 0.001); }, dir_ / "d.exr", "16-bit .png or a float32 .tiff");
+  ExpectErrorNaming([&] { ReadDepthPng16(dir_ / "d3.png", 0.001); }, dir_ / "d3.png", "16-bit 3-channel");
+  ExpectErrorNaming([&] { ReadDepth(dir_ / "d.exr", 0.001); }, dir_ / "d.exr", "16-bit .png or a float32 .tiff");
 }
 
 TEST_F(ImageIoTest, FloatTiffRoundTripAndInvalidBecomesZero) {
@@ -138,7 +130,7 @@ TEST_F(ImageIoTest, FloatTiffRoundTripAndInvalidBecomesZero) {
   EXPECT_EQ(cv::norm(ours, back, cv::NORM_INF), 0);
 
   cv::imwrite((dir_ / "int.tiff").string(), cv::Mat(2, 2, CV_16U, cv::Scalar(3)));
-  ExpectError([&] { ReadDepthTiff(dir_ / "int.tiff"); }, dir_ / "int.tiff", "float32 single-channel");
+  ExpectErrorNaming([&] { ReadDepthTiff(dir_ / "int.tiff"); }, dir_ / "int.tiff", "float32 single-channel");
 }
 
 TEST_F(ImageIoTest, MaskAnyNonzeroIsInside) {
@@ -161,7 +153,7 @@ TEST_F(ImageIoTest, MaskAnyNonzeroIsInside) {
 
   WriteMask(dir_ / "w.png", m);
   EXPECT_EQ(cv::norm(ReadMask(dir_ / "w.png"), back, cv::NORM_INF), 0);
-  ExpectError([&] { ReadMask(dir_ / "m.png", cv::Size(7, 5)); }, dir_ / "m.png", "6x5 but 7x5");
+  ExpectErrorNaming([&] { ReadMask(dir_ / "m.png", cv::Size(7, 5)); }, dir_ / "m.png", "6x5 but 7x5");
 }
 
 TEST_F(ImageIoTest, IndexImageSplitsIntoMasksById) {
@@ -177,7 +169,7 @@ TEST_F(ImageIoTest, IndexImageSplitsIntoMasksById) {
   EXPECT_EQ(masks.at(300).at<uchar>(2, 3), 255);
 
   cv::imwrite((dir_ / "rgb_index.png").string(), cv::Mat(2, 2, CV_8UC3, cv::Scalar(1, 1, 1)));
-  ExpectError([&] { ReadIndexMasks(dir_ / "rgb_index.png"); }, dir_ / "rgb_index.png", "single-channel");
+  ExpectErrorNaming([&] { ReadIndexMasks(dir_ / "rgb_index.png"); }, dir_ / "rgb_index.png", "single-channel");
 }
 
 TEST_F(ImageIoTest, AtomicWriteLeavesNoTempFiles) {

@@ -8,6 +8,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "spatialpin/util/expect_error_test.h"
+
 #include "spatialpin/util/temp_dir_test.h"
 
 #include "spatialpin/mesh/primitives.h"
@@ -52,16 +54,7 @@ void ExpectSameTriangles(const TriangleMesh& expected, const TriangleMesh& actua
     }
 }
 
-template <typename Fn>
-void ExpectErrorNaming(Fn fn, const fs::path& path, const std::string& what) {
-  try {
-    fn();
-    FAIL() << "no error for " << path;
-  } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr(path.string()));
-    EXPECT_THAT(e.what(), HasSubstr(what));
-  }
-}
+using testing::ExpectErrorNaming;
 
 TEST_F(MeshIoTest, BinaryPlyRoundTripKeepsPositionsAndColours) {
   const TriangleMesh m = ColouredTetrahedron();

@@ -3,6 +3,8 @@
 #include <thread>
 
 #include <gtest/gtest.h>
+
+#include "spatialpin/util/expect_error_test.h"
 #include <nlohmann/json.hpp>
 
 #include "spatialpin/models/depth_estimator.h"
@@ -121,14 +123,7 @@ KServeOptions Fast() {
 
 KServeTensor Input() { return {"pixels", {1, 3, 4, 6}, std::vector<float>(72, 0.25f)}; }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 TEST(KServeClient, ReadinessMetadataAndInfer) {
   V2Server server;

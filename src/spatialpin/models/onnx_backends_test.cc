@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "spatialpin/util/expect_error_test.h"
+
 #include "spatialpin/models/depth_estimator.h"
 #include "spatialpin/models/intrinsics_estimator.h"
 #include "spatialpin/util/error.h"
@@ -14,14 +16,7 @@ const std::filesystem::path kData = std::filesystem::path(SPATIALPIN_SOURCE_DIR)
 
 std::string Spec(const char* file) { return "onnx:" + (kData / file).string(); }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 // affine_depth.onnx: depth = 0.2 r + 0.3 g + 0.5 b + 1 on values / 255.
 double Affine(double b, double g, double r) { return (0.2 * r + 0.3 * g + 0.5 * b) / 255 + 1; }
