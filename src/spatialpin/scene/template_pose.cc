@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
-#include <thread>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
 
 #include "spatialpin/geometry/icosphere.h"
 #include "spatialpin/render/rasterizer.h"
+#include "spatialpin/render/view_sphere.h"
 #include "spatialpin/util/error.h"
 #include "spatialpin/util/parallel.h"
 
@@ -72,14 +71,9 @@ Eigen::Vector3d Perturb(const Eigen::Vector3d& dir, double angle, double azimuth
 }  // namespace
 
 Eigen::Quaterniond CameraFromObjectForView(const Eigen::Vector3d& view_dir, double inplane_rad) {
-  const Eigen::Vector3d z = -view_dir.normalized();  // camera forward, in object coordinates
-  const Eigen::Vector3d up = std::abs(z.z()) < 0.99 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d y = -(up - up.dot(z) * z).normalized();  // image down = object "down" where possible
-  const Eigen::Vector3d x = y.cross(z);
-  Eigen::Matrix3d object_from_camera;
-  object_from_camera << x, y, z;
-  object_from_camera = object_from_camera * Eigen::AngleAxisd(inplane_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return Eigen::Quaterniond(object_from_camera.transpose()).normalized();
+  // Rolling the camera by theta about its optical axis: camera_from_object becomes Rz(-theta) * camera_from_object.
+  const Eigen::Quaterniond roll(Eigen::AngleAxisd(-inplane_rad, Eigen::Vector3d::UnitZ()));
+  return (roll * CameraLookingAt(Eigen::Vector3d::Zero(), view_dir, 1.0).rotation).normalized();
 }
 
 TemplatePose EstimateTemplatePose(const TriangleMesh& triangles, const cv::Mat& mask, const PinholeCamera& camera,
