@@ -1,10 +1,8 @@
 #include "spatialpin/scene/json_read.h"
 
+#include "spatialpin/image/file_bytes.h"
+
 #include <cmath>
-#include <fstream>
-#include <sstream>
-#include <system_error>
-#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -15,39 +13,15 @@ namespace spatialpin {
 namespace fs = std::filesystem;
 
 nlohmann::json ReadJsonFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(fmt::format("{}: cannot open file (missing or unreadable)", path.string()));
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = ReadFileBytes(path);
   try {
-    return nlohmann::json::parse(text.str());
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw Error(fmt::format("{}: not valid JSON ({})", path.string(), e.what()));
   }
 }
 
-void WriteJsonFileAtomic(const fs::path& path, const nlohmann::json& j) {
-  // The pid keeps two processes writing the same target from sharing a temp file.
-  const fs::path tmp = path.string() + fmt::format(".tmp{}", static_cast<long>(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(fmt::format("{}: cannot write (does the folder exist?)", path.string()));
-    out << j.dump(1) << '\n';
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw Error(fmt::format("{}: write failed", path.string()));
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw Error(fmt::format("{}: cannot replace file: {}", path.string(), ec.message()));
-  }
-}
+void WriteJsonFileAtomic(const fs::path& path, const nlohmann::json& j) { WriteFileAtomic(path, j.dump(1) + "\n"); }
 
 void JsonAt::Fail(const std::string& problem) const {
   if (where_.empty()) throw Error(fmt::format("{}: {}", what_, problem));
