@@ -342,6 +342,7 @@ TEST_F(Cli, SceneSegmentsFromBoxPromptsWithTheTwoStepSegmentation) {
   const RunResult bad = Run("scene " + Q(frame) + " -o " + Q(Root() / "boxes_bad") + " --segmenter sam");
   EXPECT_EQ(bad.code, 1);
   EXPECT_THAT(bad.err, HasSubstr("--segmenter 'sam'"));
+  EXPECT_FALSE(fs::exists(Root() / "boxes_bad"));  // a bad backend name creates nothing
 }
 
 }  // namespace

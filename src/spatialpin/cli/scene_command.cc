@@ -58,9 +58,10 @@ void RegisterSceneCommand(CLI::App& app) {
     }
     a->opt.use_given_meshes = !a->depth_lift;
     Frame frame = LoadFrame(a->frame);
-    PrepareOutputDir(a->out, "scene.json", a->force, a->frame);
     a->perception.two_step = !a->one_step;
-    ApplyPerception(frame, a->perception, std::filesystem::path(a->out) / "segmentation");
+    const auto steps = ApplyPerception(frame, a->perception);
+    PrepareOutputDir(a->out, "scene.json", a->force, a->frame);
+    if (steps) WriteTwoStepOutputs(*steps, std::filesystem::path(a->out) / "segmentation");
     Scene scene = ReconstructScene(frame, a->opt);
     WriteSceneOutputs(scene, frame.rgb, a->out);
     int ok = 0;

@@ -15,12 +15,13 @@ namespace {
 // plane is the first one found whose camera-facing normal points up in the
 // image (n.y < -0.5: a floor or table seen from above the horizon), else the
 // largest one (e.g. a table seen straight from above).
-std::optional<PlaneFit> FindSupportPlane(std::vector<Eigen::Vector3d> points, const CoarseSceneOptions& opt) {
+std::optional<PlaneFit> FindSupportPlane(std::vector<Eigen::Vector3d> points, const CoarseSceneOptions& opt,
+                                        std::uint64_t seed) {
   std::optional<PlaneFit> largest;
   for (int attempt = 0; attempt < 5 && points.size() >= 50; ++attempt) {
     PlaneFitOptions po;
     po.threshold_m = opt.plane_threshold_m;
-    po.seed = opt.seed + attempt;
+    po.seed = seed + attempt;
     po.min_inlier_fraction = 0.05;
     po.orient_toward = Eigen::Vector3d::Zero();
     PlaneFit fit;
@@ -50,7 +51,7 @@ double Percentile(std::vector<double>& v, double q) {
 }  // namespace
 
 CoarseScene EstimateCoarseScene(const cv::Mat& depth_m, const PinholeCamera& camera, const cv::Mat& objects_mask,
-                                const CoarseSceneOptions& opt) {
+                                const CoarseSceneOptions& opt, std::uint64_t seed) {
   cv::Mat excluded;
   if (!objects_mask.empty())
     cv::dilate(objects_mask, excluded, cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7}));
@@ -67,7 +68,7 @@ CoarseScene EstimateCoarseScene(const cv::Mat& depth_m, const PinholeCamera& cam
   if (all.empty()) throw Error("scene size: the depth map has no valid pixel");
 
   CoarseScene out;
-  const std::optional<PlaneFit> plane = FindSupportPlane(background, opt);
+  const std::optional<PlaneFit> plane = FindSupportPlane(background, opt, seed);
   if (plane) {
     SupportPlane sp;
     sp.up_camera = plane->plane.normal;

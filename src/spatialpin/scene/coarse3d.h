@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <optional>
 
 #include <opencv2/core.hpp>
@@ -13,7 +14,6 @@ namespace spatialpin {
 struct CoarseSceneOptions {
   std::optional<ShotAngle> shot_angle;  // when set, it fixes the world frame (e.g. the VLM's conclusion)
   double plane_threshold_m = 0.01;
-  std::uint64_t seed = 0;
   int stride_px = 2;                    // back-project every n-th pixel
   double extent_percentile = 0.01;      // scene min/max are the 1st/99th percentiles: no flying pixels
 };
@@ -31,7 +31,8 @@ struct CoarseScene {
 // builds the world frame (shot angle when given, else the plane's up normal,
 // else a horizontal camera), and measures the scene's per-axis extent there.
 // Throws when the depth has no valid pixel.
+// `seed` drives the RANSAC plane search.
 CoarseScene EstimateCoarseScene(const cv::Mat& depth_m, const PinholeCamera& camera, const cv::Mat& objects_mask,
-                                const CoarseSceneOptions& options = {});
+                                const CoarseSceneOptions& options = {}, std::uint64_t seed = 0);
 
 }  // namespace spatialpin

@@ -8,7 +8,6 @@
 #include "spatialpin/models/backends/grabcut_segmenter.h"
 #include "spatialpin/models/backends/opencv_inpainter.h"
 #include "spatialpin/models/intrinsics_estimator.h"
-#include "spatialpin/models/two_step_segmentation.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
@@ -34,16 +33,17 @@ std::filesystem::path RgbPath(const Frame& frame) {
 
 }  // namespace
 
-void ApplyPerception(Frame& frame, const PerceptionOptions& opt, const std::filesystem::path& steps_dir) {
+std::optional<TwoStepResult> ApplyPerception(Frame& frame, const PerceptionOptions& opt) {
+  const std::unique_ptr<Segmenter> segmenter = opt.segmenter == "files" ? nullptr : MakeSegmenter(opt.segmenter);
+  const std::unique_ptr<Inpainter> inpainter = MakeInpainter(opt.inpainter);
   // "given" and "sensor" keep what LoadFrame read (already validated).
   if (opt.intrinsics != "given")
     frame.camera = MakeIntrinsicsEstimator(opt.intrinsics, opt.models)->Estimate({frame.rgb, RgbPath(frame), frame.camera});
   if (opt.depth != "sensor")
     frame.depth_m = MakeDepthEstimator(opt.depth, opt.models)
                         ->Estimate(frame.rgb, frame.depth_m, frame.camera ? &*frame.camera : nullptr);
-  if (opt.segmenter == "files") return;
+  if (!segmenter) return std::nullopt;
 
-  const std::unique_ptr<Segmenter> segmenter = MakeSegmenter(opt.segmenter);
   TwoStepInput input;
   input.bgr = frame.rgb;
   input.depth_m = frame.depth_m;
@@ -52,20 +52,20 @@ void ApplyPerception(Frame& frame, const PerceptionOptions& opt, const std::file
     if (o.box) input.objects.push_back({o.id, o.description.empty() ? o.name : o.description, o.box});
   frame.masks.clear();
   frame.amodal_masks.clear();
-  if (input.objects.empty()) return;
+  if (input.objects.empty()) return std::nullopt;
   if (!opt.two_step) {
     for (const ObjectPrompt& p : input.objects) {
       SegmentPrompt prompt{p.id, p.description, p.box, frame.depth_m, frame.camera, std::nullopt};
       frame.masks[p.id] = segmenter->Segment(frame.rgb, prompt);
     }
-    return;
+    return std::nullopt;
   }
-  const TwoStepResult result = SegmentOcclusionFree(input, *segmenter, *MakeInpainter(opt.inpainter));
+  TwoStepResult result = SegmentOcclusionFree(input, *segmenter, *inpainter);
   for (const ObjectSegmentation& s : result.objects) {
     frame.masks[s.id] = s.occluded_mask;
     frame.amodal_masks[s.id] = s.occlusion_free_mask;
   }
-  if (!steps_dir.empty()) WriteTwoStepOutputs(result, steps_dir);
+  return result;
 }
 
 }  // namespace spatialpin

@@ -1,9 +1,10 @@
 #pragma once
 
-#include <filesystem>
+#include <optional>
 #include <string>
 
 #include "spatialpin/models/depth_estimator.h"
+#include "spatialpin/models/two_step_segmentation.h"
 #include "spatialpin/scene/frame.h"
 
 namespace spatialpin {
@@ -21,9 +22,10 @@ struct PerceptionOptions {
 // Runs the chosen backends on the frame: intrinsics, then depth, then (when
 // the segmenter is not "files") masks from each object's 2D box in
 // objects.json — visible masks, and with `two_step` the occlusion-free masks
-// of Eq. 1, whose intermediate images and masks are written to `steps_dir`
-// (when not empty) so each step can be inspected. An object without a box
-// keeps no mask and fails later with that reason; the others go on.
-void ApplyPerception(Frame& frame, const PerceptionOptions& options, const std::filesystem::path& steps_dir);
+// of Eq. 1. Returns the two-step result (every intermediate image and mask,
+// for WriteTwoStepOutputs) when it ran. An object without a box keeps no mask
+// and fails later with that reason; the others go on. Unknown backend names
+// throw before any model runs.
+std::optional<TwoStepResult> ApplyPerception(Frame& frame, const PerceptionOptions& options);
 
 }  // namespace spatialpin

@@ -127,9 +127,7 @@ Scene ReconstructScene(const Frame& frame, const ReconstructOptions& opt) {
   cv::Mat objects_mask = cv::Mat::zeros(frame.rgb.size(), CV_8U);
   for (const auto& [id, m] : frame.masks) objects_mask |= m;
   for (const auto& [id, m] : frame.amodal_masks) objects_mask |= m;
-  CoarseSceneOptions coarse = opt.coarse;
-  coarse.seed = opt.seed;
-  const CoarseScene cs = EstimateCoarseScene(frame.depth_m, scene.camera, objects_mask, coarse);
+  const CoarseScene cs = EstimateCoarseScene(frame.depth_m, scene.camera, objects_mask, opt.coarse, opt.seed);
   scene.world_from_camera = cs.world_from_camera;
   scene.frame_source = cs.frame_source;
   scene.support_plane = cs.support_plane;

@@ -16,7 +16,7 @@ struct ReconstructOptions {
   DepthLiftOptions lift;
   bool use_given_meshes = true;  // false: depth-lift every object even when a mesh is given
   int min_mask_pixels = 30;      // smaller masks are too little to reconstruct from
-  std::uint64_t seed = 0;        // OBB search
+  std::uint64_t seed = 0;        // support-plane RANSAC and the OBB search
 };
 
 // Stages 1–7 of the paper's coarse and fine-grained 3D understanding on one
