@@ -15,6 +15,11 @@ inline constexpr std::string_view kStageObjects = "objects";            // objec
 inline constexpr std::string_view kStageCanonicalize = "canonicalize";  // perspective canonicalization
 inline constexpr std::string_view kStageContext = "context";            // objects and spatial context understanding
 inline constexpr std::string_view kStageAnswer = "answer";              // a spatial question
+// Robot tasks (appendix "Task Proposal", "Axes-Constrained Motion Planning"),
+// after the context stage like a question.
+inline constexpr std::string_view kStageTasks = "tasks";                // tasks for one manipulating object
+inline constexpr std::string_view kStageMotion = "motion";              // a task's motion plan
+inline constexpr std::string_view kStageGrasp = "grasp";                // pick and stack: grip, grasp and drop height
 
 // Every prompt the binary holds, by stage name, sorted.
 std::vector<std::string> PromptStages();

@@ -19,11 +19,19 @@ const std::map<std::string, std::map<std::string, std::string>> kStageValues = {
     {"canonicalize", {{"objects", "Object 0: mug"}, {"scene_size", "1 x 2 x 3"}, {"scene_extent", "width: ..."}}},
     {"context", {{"context", "Obj 0 (mug) spatial context: ..."}, {"max_words", "150"}}},
     {"answer", {{"question", "Is the mug left of the book?"}}},
+    {"tasks", {{"objects", "Object 0: mug\nObject 1: bowl"}, {"object", "0"}, {"object_name", "mug"},
+               {"task_mix", "Propose three tasks."}}},
+    {"motion", {{"task_name", "Pour"}, {"description", "Pour the mug into the bowl."}, {"object", "0"},
+                {"object_name", "mug"}, {"target", "1"}, {"target_name", "bowl"}}},
+    {"grasp", {{"pick", "0"}, {"pick_name", "mug"}, {"pick_size", "8 x 8 x 10 cm"}, {"onto", "1"},
+               {"onto_name", "box"}, {"onto_size", "20 x 20 x 5 cm"}}},
 };
 
 TEST(PromptLibrary, EveryStageHasANonEmptyPromptCompiledIn) {
-  EXPECT_THAT(PromptStages(), ::testing::UnorderedElementsAre("answer", "canonicalize", "context", "objects", "system"));
-  for (std::string_view stage : {kStageSystem, kStageObjects, kStageCanonicalize, kStageContext, kStageAnswer}) {
+  EXPECT_THAT(PromptStages(), ::testing::UnorderedElementsAre("answer", "canonicalize", "context", "grasp", "motion", "objects",
+                                                         "system", "tasks"));
+  for (std::string_view stage : {kStageSystem, kStageObjects, kStageCanonicalize, kStageContext, kStageAnswer,
+                                 kStageTasks, kStageMotion, kStageGrasp}) {
     const std::string_view text = PromptTemplate(stage);
     EXPECT_GT(text.size(), 100u) << stage;
     EXPECT_EQ(text.find('\0'), std::string_view::npos) << stage;
@@ -46,6 +54,12 @@ TEST(PromptLibrary, PromptsAskForTheFormatsTheParsersRead) {
   for (const char* s : {"Visual cues:", "Spatial data:", "Conclusion:", "horizontal", "top-down", "bottom-up"})
     EXPECT_THAT(canon, HasSubstr(s));
   EXPECT_THAT(PromptTemplate(kStageAnswer), HasSubstr("Answer:"));
+  for (const char* s : {"Task name:", "Manipulating object:", "Interacting object:", "Description:"})
+    EXPECT_THAT(PromptTemplate(kStageTasks), HasSubstr(s));
+  for (const char* s : {"rotate_self:", "rotate_wref:", "translate_tar_obj:", "translate_direc_axis:", "fixed_towards",
+                        "fixed_back", "pitch", "yaw", "roll"})
+    EXPECT_THAT(PromptTemplate(kStageMotion), HasSubstr(s));
+  for (const char* s : {"Grip:", "Grasp height:", "Drop height:"}) EXPECT_THAT(PromptTemplate(kStageGrasp), HasSubstr(s));
 }
 
 TEST(PromptLibrary, MissingPlaceholderIsAnErrorNamingStageAndPlaceholder) {

@@ -23,6 +23,12 @@ std::string ObjectList(const std::vector<VlmObject>& objects, const AblationSwit
 
 std::string Cm(double m) { return FormatFixed(kCmPerM * m, 1) + " cm"; }
 
+const SceneObject& OkObject(const Scene& scene, int id, std::string_view stage) {
+  const SceneObject* o = scene.Find(id);
+  if (!o || !o->ok) throw Error(fmt::format("VLM stage '{}': object {} is not a reconstructed object of the scene", stage, id));
+  return *o;
+}
+
 }  // namespace
 
 VlmPipeline::VlmPipeline(const Vlm& vlm, const cv::Mat& bgr, const VlmPipelineOptions& options)
@@ -111,9 +117,61 @@ const std::string& VlmPipeline::UnderstandContext(const Scene& scene) {
   return context_;
 }
 
+std::string VlmPipeline::SendAfterContext(std::string_view stage, std::string prompt) const {
+  if (step_ != kContextDone) throw Error(fmt::format("VLM pipeline: stage '{}' needs stage 'context' first", stage));
+  return Send(stage, {"user", std::move(prompt), {}});
+}
+
 VlmAnswer VlmPipeline::Ask(const std::string& question) const {
-  if (step_ != kContextDone) throw Error("VLM pipeline: stage 'answer' needs stage 'context' first");
-  return ParseAnswerReply(Send(kStageAnswer, {"user", FillPrompt(kStageAnswer, {{"question", question}}), {}}));
+  return ParseAnswerReply(SendAfterContext(kStageAnswer, FillPrompt(kStageAnswer, {{"question", question}})));
+}
+
+TasksReply VlmPipeline::ProposeTasks(const Scene& scene, int object) const {
+  const SceneObject& manipulating = OkObject(scene, object, kStageTasks);
+  std::string objects;
+  int others = 0;
+  for (const SceneObject& o : scene.objects) {
+    if (!o.ok) continue;
+    objects += fmt::format("Object {}: {}\n", o.id, o.name);
+    others += o.id != object;
+  }
+  objects.pop_back();
+  const std::string mix =
+      others > 0 ? fmt::format("Propose three tasks: two in which object {0} interacts with one of the other objects "
+                               "(moving to it, or moving to it and turning), and one in which object {0} only turns.",
+                               object)
+                 : fmt::format("It is the only object, so propose one task with object {} alone (turning it).", object);
+  const std::string prompt = FillPrompt(kStageTasks, {{"objects", objects},
+                                                      {"object", std::to_string(object)},
+                                                      {"object_name", manipulating.name},
+                                                      {"task_mix", mix}});
+  return ParseTasksReply(SendAfterContext(kStageTasks, prompt), object);
+}
+
+std::string VlmPipeline::PlanMotion(const Scene& scene, const ProposedTask& task) const {
+  const SceneObject& manipulating = OkObject(scene, task.manipulating, kStageMotion);
+  const SceneObject& target = OkObject(scene, task.interacting, kStageMotion);
+  return SendAfterContext(kStageMotion, FillPrompt(kStageMotion, {{"task_name", task.name},
+                                                                  {"description", task.description},
+                                                                  {"object", std::to_string(manipulating.id)},
+                                                                  {"object_name", manipulating.name},
+                                                                  {"target", std::to_string(target.id)},
+                                                                  {"target_name", target.name}}));
+}
+
+GraspReply VlmPipeline::ReasonGrasp(const Scene& scene, int pick, int onto) const {
+  const SceneObject& p = OkObject(scene, pick, kStageGrasp);
+  const SceneObject& o = OkObject(scene, onto, kStageGrasp);
+  auto size = [](const SceneObject& x) {
+    return fmt::format("{} x {} x {} cm (width x depth x height)", FormatFixed(kCmPerM * x.size_m.x(), 1),
+                       FormatFixed(kCmPerM * x.size_m.y(), 1), FormatFixed(kCmPerM * x.size_m.z(), 1));
+  };
+  return ParseGraspReply(SendAfterContext(kStageGrasp, FillPrompt(kStageGrasp, {{"pick", std::to_string(p.id)},
+                                                                                {"pick_name", p.name},
+                                                                                {"pick_size", size(p)},
+                                                                                {"onto", std::to_string(o.id)},
+                                                                                {"onto_name", o.name},
+                                                                                {"onto_size", size(o)}})));
 }
 
 std::string SegmentDescription(const VlmObject& o, const AblationSwitches& switches) {

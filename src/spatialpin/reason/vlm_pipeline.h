@@ -12,6 +12,7 @@
 #include "spatialpin/models/vlm.h"
 #include "spatialpin/reason/ablation.h"
 #include "spatialpin/reason/reply_parsers.h"
+#include "spatialpin/reason/task_replies.h"
 #include "spatialpin/scene/frame.h"
 #include "spatialpin/scene/scene.h"
 
@@ -29,6 +30,10 @@ struct VlmPipelineOptions {
 //   2 Canonicalize        "canonicalize"  scene size and extents -> shot angle
 //   3 UnderstandContext   "context"       spatial-context text + axes image -> context paragraph
 //   4 Ask                 "answer"        a question -> the answer
+// and, after the context stage like Ask, the robot-task stages:
+//     ProposeTasks        "tasks"         one manipulating object -> its tasks
+//     PlanMotion          "motion"        one task -> its motion-plan text
+//     ReasonGrasp         "grasp"         pick and stack -> grip, grasp and drop height
 // Each request holds the system prompt, then every earlier stage's prompt and
 // raw reply (user and assistant turns), then the new prompt. The input image
 // goes with the first stage sent (objects, or canonicalize when the objects
@@ -64,6 +69,16 @@ class VlmPipeline {
   // each cassette entry, depends only on its own question.
   VlmAnswer Ask(const std::string& question) const;
 
+  // Tasks for `object` (an ok object of `scene`): two interacting with other
+  // objects and one with it alone when the scene has other ok objects, else
+  // one with it alone. Like Ask, each of these requests sees the
+  // conversation up to the context stage and nothing of the others.
+  TasksReply ProposeTasks(const Scene& scene, int object) const;
+  // The model's motion plan for `task`, as text for ParseMotionPlanText.
+  std::string PlanMotion(const Scene& scene, const ProposedTask& task) const;
+  // Grip, grasp height and drop height for stacking `pick` on `onto`.
+  GraspReply ReasonGrasp(const Scene& scene, int pick, int onto) const;
+
   const AblationSwitches& Switches() const { return switches_; }
   const std::vector<VlmObject>& Objects() const { return objects_; }
   // The parsed canonicalization reply; nullopt when not asked (yet, or ablated).
@@ -79,6 +94,8 @@ class VlmPipeline {
   VlmMessage UserTurn(std::string text, std::vector<VlmImage> images) const;
   // The history plus `user`, sent as `stage`; returns the reply text.
   std::string Send(std::string_view stage, const VlmMessage& user) const;
+  // A request after the context stage that is not kept in the history.
+  std::string SendAfterContext(std::string_view stage, std::string prompt) const;
   // Keeps a stage's turns once its reply parsed.
   void Record(Step done, VlmMessage user, std::string reply);
 

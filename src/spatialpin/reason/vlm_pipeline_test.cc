@@ -235,6 +235,50 @@ TEST(VlmPipeline, AskOnASavedSceneNeedsOnlyTheContextStage) {
   EXPECT_THAT(ImageCounts(vlm.Requests()[1].messages), ElementsAre(0, 1, 0, 0));
 }
 
+TEST(VlmPipeline, TaskStagesAskForTheObjectsAndSizesAfterTheContext) {
+  const ScriptedVlm vlm({{"context", {kContextReply}},
+                         {"tasks", {"Task name: Mug on book\nManipulating object: 0\nInteracting object: 1\n"
+                                    "Description: Put the mug on the book.\n\nTask name: Spin mug\n"
+                                    "Manipulating object: 0\nInteracting object: 0\nDescription: Turn it."}},
+                         {"motion", {"1. translate_tar_obj: Move Manipulating Object [0] to [0, 0, 12] cm relative to "
+                                     "Target Object [1]'s local [x, y, z] axes."}},
+                         {"grasp", {"Reasoning: a rigid mug.\nGrip: normal\nGrasp height: 0.4\nDrop height: 1 cm"}}});
+  VlmPipeline pipeline(vlm, TestImage());
+  const Scene scene = TestScene();
+  EXPECT_THAT(ErrorOf([&] { pipeline.ProposeTasks(scene, 0); }), HasSubstr("stage 'tasks' needs stage 'context'"));
+  pipeline.UnderstandContext(scene);
+  const TasksReply tasks = pipeline.ProposeTasks(scene, 0);
+  ASSERT_EQ(tasks.tasks.size(), 2u);
+  EXPECT_EQ(tasks.tasks[0].interacting, 1);
+  const std::string plan = pipeline.PlanMotion(scene, tasks.tasks[0]);
+  EXPECT_THAT(plan, HasSubstr("translate_tar_obj"));
+  EXPECT_NEAR(pipeline.ReasonGrasp(scene, 0, 1).grasp_height_fraction, 0.4, 1e-12);
+  const auto& req = vlm.Requests();
+  ASSERT_EQ(req.size(), 4u);
+  // Each sees the context conversation and its own prompt only.
+  for (size_t i = 1; i < 4; ++i) EXPECT_EQ(req[i].messages.size(), 4u) << i;
+  const std::string& ask_tasks = req[1].messages.back().text;
+  EXPECT_THAT(ask_tasks, HasSubstr("Object 0: coffee mug"));
+  EXPECT_THAT(ask_tasks, HasSubstr("Object 1: book"));
+  EXPECT_THAT(ask_tasks, HasSubstr("three tasks"));
+  EXPECT_THAT(req[2].messages.back().text, HasSubstr("Task: Mug on book"));
+  EXPECT_THAT(req[2].messages.back().text, HasSubstr("interacting object: 1 (book)"));
+  EXPECT_THAT(req[3].messages.back().text, HasSubstr("10.0 x 8.0 x 12.0 cm"));
+  EXPECT_THAT(ErrorOf([&] { pipeline.ProposeTasks(scene, 7); }), HasSubstr("object 7 is not a reconstructed object"));
+}
+
+TEST(VlmPipeline, ALoneObjectGetsOneTaskOnItsOwn) {
+  const ScriptedVlm vlm({{"context", {kContextReply}},
+                         {"tasks", {"Task name: Spin\nManipulating object: 0\nInteracting object: 0\nDescription: x"}}});
+  VlmPipeline pipeline(vlm, TestImage());
+  Scene scene = TestScene();
+  scene.objects[1].ok = false;
+  pipeline.UnderstandContext(scene);
+  pipeline.ProposeTasks(scene, 0);
+  EXPECT_THAT(vlm.Requests().back().messages.back().text, HasSubstr("only object, so propose one task"));
+  EXPECT_THAT(vlm.Requests().back().messages.back().text, Not(HasSubstr("Object 1: book")));
+}
+
 TEST(VlmPipeline, No2dTakesTheFramesNamesAndSendsTheImageWithCanonicalization) {
   const ScriptedVlm vlm = FullScript();
   VlmPipelineOptions options;
