@@ -19,6 +19,7 @@ void RegisterImportCommand(CLI::App& app);
 void RegisterAskCommand(CLI::App& app);
 void RegisterPlanCommand(CLI::App& app);
 void RegisterStackCommand(CLI::App& app);
+void RegisterTasksCommand(CLI::App& app);
 void RegisterCompareCommand(CLI::App& app);
 void RegisterRunCommand(CLI::App& app);
 void RegisterConfigCommand(CLI::App& app);

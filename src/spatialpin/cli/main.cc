@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   spatialpin::cli::RegisterImportCommand(app);
   spatialpin::cli::RegisterPlanCommand(app);
   spatialpin::cli::RegisterStackCommand(app);
+  spatialpin::cli::RegisterTasksCommand(app);
   spatialpin::cli::RegisterAskCommand(app);
   spatialpin::cli::RegisterCompareCommand(app);
   spatialpin::cli::RegisterRunCommand(app);
