@@ -16,7 +16,7 @@
 
 #include "spatialpin/cli/commands.h"
 #include "spatialpin/cli/output_dir.h"
-#include "spatialpin/cli/scene_pipeline.h"
+#include "spatialpin/cli/planning_scene.h"
 #include "spatialpin/image/file_bytes.h"
 #include "spatialpin/plan/motion_plan.h"
 #include "spatialpin/plan/plan_outputs.h"
@@ -104,15 +104,9 @@ void RegisterTasksCommand(CLI::App& app) {
     const ScenePipeline pipeline(a->flags, *cmd);
     PrepareOutputDir(a->out, "tasks.json", a->force, a->input);
     const fs::path out(a->out);
-    const bool saved_scene = fs::exists(fs::path(a->input) / "scene.json");
-    SceneResult result = pipeline.LoadOrReconstruct(a->input);
-    fs::path scene_dir = a->input;
-    if (!saved_scene) {
-      scene_dir = out / "scene";
-      WriteSceneResult(result, scene_dir);
-    }
-    const SceneFolder folder = LoadSceneFolder(scene_dir);
-    const VlmPipeline& vlm = *result.conversation;
+    const PlanningScene planning = LoadPlanningScene(pipeline, a->input, out);
+    const SceneFolder& folder = planning.folder;
+    const VlmPipeline& vlm = *planning.result.conversation;
 
     std::vector<int> objects = a->objects;
     if (objects.empty())
@@ -122,7 +116,7 @@ void RegisterTasksCommand(CLI::App& app) {
     options.seed = a->flags.opt.seed;  // --seed also seeds the obstacle clusters, resampling and RRT*
 
     nlohmann::json summary = {{"schema", "spatialpin-tasks/1"},
-                              {"scene", scene_dir.string()},
+                              {"scene", folder.dir.string()},
                               {"objects", nlohmann::json::array()},
                               {"tasks", nlohmann::json::array()}};
     int planned = 0, index = 0;

@@ -1,0 +1,23 @@
+#pragma once
+
+#include <filesystem>
+
+#include "spatialpin/cli/scene_pipeline.h"
+#include "spatialpin/plan/plan_outputs.h"
+
+namespace spatialpin::cli {
+
+// The scene a planning command (tasks, stack) works in, with the VLM
+// conversation when the pipeline has a VLM.
+struct PlanningScene {
+  SceneResult result;
+  SceneFolder folder;  // meshes and input image for planning and the video
+};
+
+// `input` as it is when it is a scene folder (scene.json), else the frame
+// folder reconstructed and written to `out`/scene, which is then read back
+// the same way, so both inputs plan on the same saved meshes.
+PlanningScene LoadPlanningScene(const ScenePipeline& pipeline, const std::filesystem::path& input,
+                                const std::filesystem::path& out);
+
+}  // namespace spatialpin::cli
