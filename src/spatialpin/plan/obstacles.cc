@@ -32,8 +32,10 @@ std::vector<Eigen::Vector3f> SurfacePoints(const TriangleMesh& mesh, int count, 
   return points;
 }
 
-// The object's OBB as a 12-triangle mesh, for objects without a mesh.
-TriangleMesh ObbMesh(const SceneObject& o) {
+}  // namespace
+
+TriangleMesh ObstacleMesh(const SceneObject& o) {
+  if (!o.mesh_world.empty()) return o.mesh_world;
   TriangleMesh m;
   const Eigen::Vector3d h = o.size_m / 2;
   for (int i = 0; i < 8; ++i) {
@@ -45,8 +47,6 @@ TriangleMesh ObbMesh(const SceneObject& o) {
   return m;
 }
 
-}  // namespace
-
 std::vector<ObstacleCluster> BuildObstacleClusters(const Scene& scene, int moving_id, const ObstacleOptions& options) {
   if (options.samples_per_object < 1 || options.clusters_per_object < 1)
     throw Error("plan: obstacle sampling needs at least one sample and one cluster per object");
@@ -54,8 +54,7 @@ std::vector<ObstacleCluster> BuildObstacleClusters(const Scene& scene, int movin
   std::vector<ObstacleCluster> out;
   for (const SceneObject& o : scene.objects) {
     if (!o.ok || o.id == moving_id) continue;
-    const std::vector<Eigen::Vector3f> points =
-        SurfacePoints(o.mesh_world.empty() ? ObbMesh(o) : o.mesh_world, options.samples_per_object, rng);
+    const std::vector<Eigen::Vector3f> points = SurfacePoints(ObstacleMesh(o), options.samples_per_object, rng);
     if (points.empty()) continue;
     const int k = std::min<int>(options.clusters_per_object, static_cast<int>(points.size()));
     cv::Mat data(static_cast<int>(points.size()), 3, CV_32F);
@@ -77,10 +76,35 @@ Eigen::Vector3d WorldHalfExtents(const Eigen::Matrix3d& world_R_object, const Ei
   return world_R_object.cwiseAbs() * (size / 2);
 }
 
+std::vector<Eigen::Vector3d> LocalShape(const SceneObject& o) {
+  const Rigid3 object_from_world = o.world_from_object.Inverse();
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& v : ObstacleMesh(o).vertices) out.push_back(object_from_world * v.cast<double>());
+  return out;
+}
+
+Box3 RotatedExtent(const std::vector<Eigen::Vector3d>& shape, const Eigen::Matrix3d& world_R_object) {
+  Box3 b;
+  for (const auto& p : shape) b.extend(world_R_object * p);
+  return b;
+}
+
+double TopHeight(const SceneObject& o) {
+  return o.Center().z() + RotatedExtent(LocalShape(o), o.world_from_object.RotationMatrix()).max().z();
+}
+
+double BottomHeight(const SceneObject& o) {
+  return o.Center().z() + RotatedExtent(LocalShape(o), o.world_from_object.RotationMatrix()).min().z();
+}
+
 std::vector<Box3> InflateClusters(const std::vector<ObstacleCluster>& clusters, const Eigen::Vector3d& half_extents) {
+  return InflateClusters(clusters, Box3(-half_extents, half_extents));
+}
+
+std::vector<Box3> InflateClusters(const std::vector<ObstacleCluster>& clusters, const Box3& extent) {
   std::vector<Box3> out;
   out.reserve(clusters.size());
-  for (const auto& c : clusters) out.emplace_back(c.box.min() - half_extents, c.box.max() + half_extents);
+  for (const auto& c : clusters) out.emplace_back(c.box.min() - extent.max(), c.box.max() - extent.min());
   return out;
 }
 
@@ -89,7 +113,7 @@ std::optional<double> SupportHeight(const Scene& scene) {
   std::optional<double> lowest;
   for (const SceneObject& o : scene.objects) {
     if (!o.ok) continue;
-    const double bottom = o.Center().z() - WorldHalfExtents(o.world_from_object.RotationMatrix(), o.size_m).z();
+    const double bottom = BottomHeight(o);
     lowest = lowest ? std::min(*lowest, bottom) : bottom;
   }
   return lowest;

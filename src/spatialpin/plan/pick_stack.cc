@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -18,9 +19,24 @@ const SceneObject& Ok(const Scene& scene, int id, const char* role) {
   return *o;
 }
 
-// Height of the highest point of an object's OBB.
-double TopOf(const SceneObject& o) {
-  return o.Center().z() + WorldHalfExtents(o.world_from_object.RotationMatrix(), o.size_m).z();
+// Where on the target to put something, seen from above: the area-weighted
+// centroid of the mesh's faces turned up by more than 45° (its top face,
+// tilted or not, or the cap of a ball; the OBB's top face is no guide for a
+// reconstructed ball, whose axes may be turned any way), the centre when it
+// has none.
+Eigen::Vector3d TopFaceCentre(const SceneObject& o) {
+  const TriangleMesh mesh = ObstacleMesh(o);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double area = 0;
+  for (const auto& f : mesh.faces) {
+    const Eigen::Vector3d a = mesh.vertices[f[0]].cast<double>(), b = mesh.vertices[f[1]].cast<double>(),
+                          c = mesh.vertices[f[2]].cast<double>();
+    const Eigen::Vector3d n = (b - a).cross(c - a);  // outward, |n| = 2 × area
+    if (n.norm() <= 0 || n.z() < std::cos(M_PI / 4) * n.norm()) continue;
+    sum += n.norm() * (a + b + c) / 3;
+    area += n.norm();
+  }
+  return area > 0 ? Eigen::Vector3d(sum / area) : o.Center();
 }
 
 SemanticWaypoint At(const Rigid3& pose, int step, ManipulationKind kind) {
@@ -42,13 +58,15 @@ StackPlan PlanStack(const Scene& scene, int pick, int onto, const StackOptions& 
   plan.pick = pick;
   plan.onto = onto;
   const Rigid3 start = object.world_from_object;
-  const double half_h = WorldHalfExtents(start.RotationMatrix(), object.size_m).z();
-  double tallest = 0;
+  // The object's lowest point below its centre, from its mesh (not its OBB, which is loose around a ball).
+  const double below = start.translation.z() - BottomHeight(object);
+  double tallest = -std::numeric_limits<double>::infinity();
   for (const SceneObject& o : scene.objects)
-    if (o.ok) tallest = std::max(tallest, TopOf(o));
-  const double carry_z = std::max(start.translation.z(), tallest + half_h + options.lift_m);
-  const double release_z = TopOf(target) + half_h + options.drop_height_m;
-  const Eigen::Vector3d above_target(target.Center().x(), target.Center().y(), carry_z);
+    if (o.ok) tallest = std::max(tallest, TopHeight(o));
+  const double carry_z = std::max(start.translation.z(), tallest + below + options.lift_m);
+  const double release_z = TopHeight(target) + below + options.drop_height_m;
+  const Eigen::Vector3d top = TopFaceCentre(target);
+  const Eigen::Vector3d above_target(top.x(), top.y(), carry_z);
 
   plan.object_waypoints.push_back(At(start, -1, ManipulationKind::kTranslateTarObj));
   Rigid3 lifted = start;
@@ -57,11 +75,11 @@ StackPlan PlanStack(const Scene& scene, int pick, int onto, const StackOptions& 
   plan.object_waypoints.push_back(At(Rigid3(start.rotation, above_target), 1, ManipulationKind::kTranslateTarObj));
   Rigid3 release(start.rotation, Eigen::Vector3d(above_target.x(), above_target.y(), release_z));
   SemanticWaypoint lowered = At(release, 2, ManipulationKind::kTranslateTarObj);
-  lowered.resample.axes = target.world_from_object.RotationMatrix();
-  lowered.resample.sampled = {false, false, true};  // the paper's rule for a pure +z offset over the target
+  lowered.resample.sampled = {false, false, true};  // the paper's rule for a pure +z offset: only higher (world up)
   plan.object_waypoints.push_back(lowered);
 
-  plan.grasp_offset = Eigen::Vector3d(0, 0, (options.grasp_height_fraction - 0.5) * 2 * half_h);
+  const double height = TopHeight(object) - BottomHeight(object);
+  plan.grasp_offset = Eigen::Vector3d(0, 0, options.grasp_height_fraction * height - below);
   const Eigen::Vector3d grasp = start.translation + plan.grasp_offset;
   const Eigen::Vector3d up(0, 0, options.approach_clearance_m);
   plan.end_effector = {grasp + up, grasp, lifted.translation + plan.grasp_offset, above_target + plan.grasp_offset,
@@ -83,7 +101,12 @@ StackCheck CheckStack(const Rigid3& placed, const Eigen::Vector3d& size, const R
   const double bottom = placed.translation.z() - WorldHalfExtents(placed.RotationMatrix(), size).z();
   c.height_gap_m = bottom - top;
   c.resting_on_top = std::abs(c.height_gap_m) <= tolerance_m;
-  const Eigen::Vector3d local = Rt.transpose() * (placed.translation - target_pose.translation);
+  // Gravity is vertical: the COM's vertical line must meet the top face (tilted or not).
+  const Eigen::Vector3d normal = Rt.col(up) * (Rt(2, up) < 0 ? -1.0 : 1.0);
+  const Eigen::Vector3d face_centre = target_pose.translation + normal * target_size[up] / 2;
+  const Eigen::Vector3d below_com =
+      placed.translation + Eigen::Vector3d::UnitZ() * normal.dot(face_centre - placed.translation) / normal.z();
+  const Eigen::Vector3d local = Rt.transpose() * (below_com - target_pose.translation);
   double margin = 1e9;
   for (int i = 0; i < 3; ++i)
     if (i != up) margin = std::min(margin, target_size[i] / 2 - std::abs(local[i]));

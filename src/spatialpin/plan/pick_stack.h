@@ -23,7 +23,7 @@ struct StackOptions {
 
 struct StackPlan {
   int pick = -1, onto = -1;
-  // Object waypoints: start, lifted, above the target, lowered to the release height.
+  // Object waypoints: start, lifted, above the target's top face, lowered to the release height.
   std::vector<SemanticWaypoint> object_waypoints;
   // End-effector positions: approach, grasp, lift, above target, release, retreat.
   std::vector<Eigen::Vector3d> end_effector;
@@ -36,13 +36,14 @@ StackPlan PlanStack(const Scene& scene, int pick, int onto, const StackOptions& 
 
 // Whether an object of `size` resting at `placed` is stacked on the target:
 // its bottom within `tolerance_m` of the target's top face, and its centre of
-// mass (the OBB centre) over that face.
+// mass (the OBB centre) over that face: the vertical line through it meets
+// the face (the OBB face turned most up, tilted or not).
 struct StackCheck {
   bool success = false;
   bool com_over_top = false;
   bool resting_on_top = false;
   double height_gap_m = 0;     // placed bottom − target top
-  double com_margin_m = 0;     // distance from the COM to the top face's nearest edge (negative outside)
+  double com_margin_m = 0;     // from where that line meets the face to its nearest edge (negative outside)
 };
 StackCheck CheckStack(const Rigid3& placed, const Eigen::Vector3d& size, const Rigid3& target_pose,
                       const Eigen::Vector3d& target_size, double tolerance_m = 0.01);

@@ -4,10 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <random>
+#include <tuple>
 
 #include <fmt/format.h>
 
 #include "spatialpin/geometry/interpolation.h"
+#include "spatialpin/plan/shape_collision.h"
 #include "spatialpin/scene/json_read.h"
 #include "spatialpin/util/error.h"
 
@@ -17,7 +19,7 @@
 //  "waypoints": [{"step", "op", "t_s", "planned": {"position_m", "quaternion_wxyz"},
 //                 "resolved": {...}, "offset_m"}],
 //  "segments": [{"to_waypoint", "straight", "smoothed", "length_m", "rotation_deg", "duration_s",
-//                "planning_ms", "rrt_attempts", "start_offset_m", "goal_offset_m",
+//                "planning_ms", "rrt_attempts", "start_offset_m", "goal_offset_m", "approach_m",
 //                "resample_tries", "inflation_m", "path_m": [[x,y,z]...]}],
 //  "stats": {"clusters", "planning_ms", "path_length_m"}}
 
@@ -75,22 +77,24 @@ nlohmann::json PoseJson(const Rigid3& pose) {
 
 }  // namespace
 
-Eigen::Vector3d MaxHalfExtents(const Eigen::Vector3d& size, const std::vector<Eigen::Quaterniond>& rotations) {
-  Eigen::Vector3d h = Eigen::Vector3d::Zero();
-  for (const auto& q : rotations) h = h.cwiseMax(WorldHalfExtents(q.toRotationMatrix(), size));
-  return h;
+Box3 SweptExtent(const std::vector<Eigen::Vector3d>& shape, const std::vector<Eigen::Quaterniond>& rotations) {
+  Box3 extent;
+  for (const auto& q : rotations) extent.extend(RotatedExtent(shape, q.toRotationMatrix()));
+  return extent;
 }
 
 CollisionWorld SegmentWorld(const std::vector<ObstacleCluster>& clusters, std::optional<double> support_z,
-                            const Eigen::Vector3d& size, const std::vector<Eigen::Quaterniond>& rotations) {
-  const Eigen::Vector3d h = MaxHalfExtents(size, rotations);
+                            const std::vector<Eigen::Vector3d>& shape, const std::vector<Eigen::Quaterniond>& rotations) {
+  const Box3 extent = SweptExtent(shape, rotations);
   std::optional<double> floor;
-  if (support_z) floor = *support_z + h.z();
-  return CollisionWorld(InflateClusters(clusters, h), floor);
+  if (support_z) floor = *support_z - extent.min().z();
+  return CollisionWorld(InflateClusters(clusters, extent), floor);
 }
 
-std::optional<Eigen::Vector3d> SmallestFreeOffset(const CollisionWorld& world, const Eigen::Vector3d& p, double max_m) {
-  if (world.PointFree(p)) return p;
+std::optional<Eigen::Vector3d> SmallestFreeOffset(const CollisionWorld& world, const Eigen::Vector3d& p, double max_m,
+                                                  const std::function<bool(const Eigen::Vector3d&)>& accept) {
+  const auto ok = [&](const Eigen::Vector3d& q) { return world.PointFree(q) && (!accept || accept(q)); };
+  if (ok(p)) return p;
   constexpr int kDirections = 64;
   std::vector<Eigen::Vector3d> dirs;
   const double golden = M_PI * (3 - std::sqrt(5.0));
@@ -101,7 +105,7 @@ std::optional<Eigen::Vector3d> SmallestFreeOffset(const CollisionWorld& world, c
   }
   for (double radius = 1e-3; radius <= max_m + 1e-12; radius += 1e-3)
     for (const auto& d : dirs)  // ordered from up to down: the most upward free one first
-      if (world.PointFree(p + radius * d)) return p + radius * d;
+      if (ok(p + radius * d)) return p + radius * d;
   return std::nullopt;
 }
 
@@ -121,6 +125,8 @@ Trajectory PlanTrajectory(const Scene& scene, int object_id, const std::vector<S
   const std::vector<ObstacleCluster> clusters = BuildObstacleClusters(scene, object_id, obstacle_options);
   out.clusters = static_cast<int>(clusters.size());
   const std::optional<double> support = SupportHeight(scene);
+  const std::vector<Eigen::Vector3d> shape = LocalShape(*moving);
+  const ShapeCollision fine(scene, object_id);
 
   // Planning bounds: the scene's extent and everything in it, with room above.
   Box3 bounds(scene.scene_min_m, scene.scene_max_m);
@@ -157,51 +163,75 @@ Trajectory PlanTrajectory(const Scene& scene, int object_id, const std::vector<S
     const Eigen::Quaterniond from = current.rotation, to = w.world_from_object.rotation;
     std::vector<Eigen::Quaterniond> rotations;
     for (int i = 0; i < kRotationChecks; ++i) rotations.push_back(Slerp(from, to, i / (kRotationChecks - 1.0)));
-    const CollisionWorld world = SegmentWorld(clusters, support, moving->size_m, rotations);
-    seg.inflation_m = MaxHalfExtents(moving->size_m, rotations);
-
-    // A start in collision: move it to the nearest free point first (with the start rotation).
-    Eigen::Vector3d p = current.translation;
-    if (!world.PointFree(p)) {
-      const auto free = SmallestFreeOffset(world, p, options.start_offset_max_m);
-      if (!free)
-        throw Error(fmt::format("{}: the object's position is in collision and no free point lies within {:.0f} cm",
-                                where, 100 * options.start_offset_max_m));
-      seg.start_offset_m = (*free - p).norm();
-      add_piece({p, *free}, std::nullopt, from, from);
-      p = *free;
-    }
-
-    // The goal: as planned, else resampled by the waypoint's rule.
+    const CollisionWorld world = SegmentWorld(clusters, support, shape, rotations);
+    const Box3 extent = SweptExtent(shape, rotations);
+    seg.inflation_m = extent.max().cwiseMax(-extent.min());
     const Eigen::Vector3d goal = w.world_from_object.translation;
-    RrtOptions rrt = options.rrt;
-    rrt.seed = options.seed + 7919 * k;
+    Eigen::Vector3d p = current.translation;
+    Eigen::Vector3d reached = goal, staging = goal;
     RrtResult route;
-    if (world.PointFree(goal)) route = PlanRrtStar(world, p, goal, bounds, rrt);
-    seg.rrt_attempts += route.attempts;
-    Eigen::Vector3d reached = goal;
-    double sigma = options.resample_sigma_m;
-    for (int round = 0; !route.solved && round < options.resample_rounds; ++round, sigma *= 1.6) {
-      std::vector<Eigen::Vector3d> candidates;
-      for (int i = 0; i < options.resample_per_round; ++i) {
-        const Eigen::Vector3d c = Sample(w.resample, goal, sigma, rng);
-        if (world.PointFree(c)) candidates.push_back(c);
+
+    if (fine.MotionFree(Rigid3(from, p), Rigid3(to, goal))) {
+      // The whole motion is free as it is: no detour, no adjustment.
+      route.solved = route.straight = true;
+      route.path = {p, goal};
+    } else {
+      // A start the coarse obstacles cover: leave it by the smallest offset whose
+      // leg is finely free, else (the reconstruction has it overlapping a
+      // neighbour) by the smallest offset at all.
+      if (!world.PointFree(p)) {
+        auto free = SmallestFreeOffset(world, p, options.start_offset_max_m, [&](const Eigen::Vector3d& q) {
+          return fine.MotionFree(Rigid3(from, p), Rigid3(from, q));
+        });
+        if (!free) free = SmallestFreeOffset(world, p, options.start_offset_max_m);
+        if (!free)
+          throw Error(fmt::format("{}: the object's position is in collision and no free point lies within {:.0f} cm",
+                                  where, 100 * options.start_offset_max_m));
+        seg.start_offset_m = (*free - p).norm();
+        add_piece({p, *free}, std::nullopt, from, from);
+        p = *free;
       }
-      std::sort(candidates.begin(), candidates.end(), [&](const auto& a, const auto& b) {
-        return (a - goal).squaredNorm() < (b - goal).squaredNorm();
-      });
-      for (int i = 0; i < std::min<int>(options.resample_tries_per_round, candidates.size()) && !route.solved; ++i) {
-        ++seg.resample_tries;
-        route = PlanRrtStar(world, p, candidates[i], bounds, rrt);
-        seg.rrt_attempts += route.attempts;
-        if (route.solved) reached = candidates[i];
+      // Where RRT* can take the object to reach goal position g: g itself when
+      // the coarse obstacles leave it free, else the nearest coarse-free point
+      // with a finely free straight approach when the fine model frees g.
+      const auto staging_for = [&](const Eigen::Vector3d& g) -> std::optional<Eigen::Vector3d> {
+        if (world.PointFree(g)) return g;
+        if (!fine.PoseFree(Rigid3(to, g))) return std::nullopt;
+        return SmallestFreeOffset(world, g, options.approach_max_m,
+                                  [&](const Eigen::Vector3d& q) { return fine.MotionFree(Rigid3(to, q), Rigid3(to, g)); });
+      };
+      RrtOptions rrt = options.rrt;
+      rrt.seed = options.seed + 7919 * k;
+      if (const auto s = staging_for(goal)) {
+        staging = *s;
+        route = PlanRrtStar(world, p, staging, bounds, rrt);
+      }
+      seg.rrt_attempts += route.attempts;
+      // The goal is truly in collision (or unreachable): resample it by the waypoint's rule.
+      double sigma = options.resample_sigma_m;
+      for (int round = 0; !route.solved && round < options.resample_rounds; ++round, sigma *= 1.6) {
+        std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> candidates;  // goal, staging
+        for (int i = 0; i < options.resample_per_round; ++i) {
+          const Eigen::Vector3d c = Sample(w.resample, goal, sigma, rng);
+          if (const auto s = staging_for(c)) candidates.emplace_back(c, *s);
+        }
+        std::sort(candidates.begin(), candidates.end(), [&](const auto& a, const auto& b) {
+          return (a.first - goal).squaredNorm() < (b.first - goal).squaredNorm();
+        });
+        for (int i = 0; i < std::min<int>(options.resample_tries_per_round, candidates.size()) && !route.solved; ++i) {
+          ++seg.resample_tries;
+          route = PlanRrtStar(world, p, candidates[i].second, bounds, rrt);
+          seg.rrt_attempts += route.attempts;
+          if (route.solved) std::tie(reached, staging) = candidates[i];
+        }
       }
     }
     if (!route.solved)
       throw Error(fmt::format("{}: no collision-free path to the waypoint (nor to {} resampled goals around it)", where,
                               seg.resample_tries));
     seg.goal_offset_m = (reached - goal).norm();
-    seg.straight = route.straight;
+    seg.approach_m = (reached - staging).norm();
+    seg.straight = route.straight && seg.approach_m == 0 && seg.start_offset_m == 0;
     seg.path = route.path;
 
     // Smooth with a chord-length spline when it stays free, checked chord by chord.
@@ -212,9 +242,13 @@ Trajectory PlanTrajectory(const Scene& scene, int object_id, const std::vector<S
       if (world.PathFree(candidate.Sample(n))) spline = std::move(candidate);
     }
     seg.smoothed = spline.has_value();
-    seg.length_m = spline ? spline->Length() : PathLength(route.path);
+    seg.length_m = (spline ? spline->Length() : PathLength(route.path)) + seg.approach_m;
     seg.rotation_rad = AngleBetween(from, to);
     seg.duration_s = add_piece(route.path, std::move(spline), from, to);
+    if (seg.approach_m > 0) {
+      seg.duration_s += add_piece({staging, reached}, std::nullopt, to, to);
+      seg.path.push_back(reached);
+    }
     seg.planning_ms = Elapsed(t_segment);
     current = Rigid3(to, reached);
     out.waypoints.push_back({w.step, ToString(w.kind), w.world_from_object, current, t});
@@ -265,6 +299,7 @@ nlohmann::json TrajectoryToJson(const Trajectory& trajectory) {
                         {"rrt_attempts", s.rrt_attempts},
                         {"start_offset_m", s.start_offset_m},
                         {"goal_offset_m", s.goal_offset_m},
+                        {"approach_m", s.approach_m},
                         {"resample_tries", s.resample_tries},
                         {"inflation_m", ToJson(s.inflation_m)},
                         {"path_m", path}});

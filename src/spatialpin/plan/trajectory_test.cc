@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "spatialpin/mesh/primitives.h"
 #include "spatialpin/plan/pick_stack.h"
 #include "spatialpin/plan/plan_outputs.h"
 #include "spatialpin/plan/plan_test_scene.h"
@@ -74,6 +75,23 @@ TEST(Trajectory, AGoalInsideTheTargetIsResampledUpward) {
   EXPECT_TRUE(CornersClear(scene, tr));
 }
 
+TEST(Trajectory, AFreeGoalTheInflatedObstaclesCoverIsReachedExactly) {
+  Scene scene = testing::TabletopScene();
+  scene.objects.push_back(testing::TestBox(4, {0.02, 0.3, 0.15}, {0.13, 0, 0.075}));  // a wall on the way: no straight move
+  // Turned 45°, the 6 cm cube's world box is 8.5 cm wide; set diagonally off cube 3's corner, 5 mm clear of it,
+  // that box overlaps the cube while the cube itself does not.
+  const auto w = Waypoints(scene, "rotate_self(1, z, 45)\ntranslate_tar_obj(1, 3, [-6.5, -6.5, -1])\n");
+  const Trajectory tr = PlanTrajectory(scene, 1, w, TrajectoryOptions());
+  ASSERT_EQ(tr.segments.size(), 2u);
+  EXPECT_TRUE(tr.segments[0].straight);  // the turn in place
+  EXPECT_EQ(tr.segments[1].goal_offset_m, 0);
+  EXPECT_GT(tr.segments[1].approach_m, 0);  // the last stretch is checked finely, not by the inflated clusters
+  const Rigid3& end = tr.samples.back().world_from_object;
+  EXPECT_LT((end.translation - w.back().world_from_object.translation).norm(), 1e-9);
+  EXPECT_LT(AngleBetween(end.rotation, w.back().world_from_object.rotation), 1e-9);
+  EXPECT_TRUE(CornersClear(scene, tr));
+}
+
 TEST(Trajectory, SmallestFreeOffsetPrefersUp) {
   const CollisionWorld world({}, 0.0);
   const auto p = SmallestFreeOffset(world, {0.1, 0.2, -0.0025}, 0.1);
@@ -88,7 +106,7 @@ TEST(PickStack, PlacesTheCubeOnTheTargetsTop) {
   const StackPlan plan = PlanStack(scene, 1, 3, StackOptions());
   ASSERT_EQ(plan.object_waypoints.size(), 4u);
   ASSERT_EQ(plan.end_effector.size(), 6u);
-  EXPECT_NEAR(plan.placed.translation.z(), 0.08 + 0.03, 1e-9);  // on the 8 cm cube
+  EXPECT_NEAR(plan.placed.translation.z(), 0.08 + 0.03, 1e-6);  // on the 8 cm cube (float mesh vertices)
   const Trajectory tr = PlanTrajectory(scene, 1, plan.object_waypoints, TrajectoryOptions());
   EXPECT_TRUE(CornersClear(scene, tr));
   Rigid3 placed = tr.waypoints.back().resolved;
@@ -102,6 +120,33 @@ TEST(PickStack, PlacesTheCubeOnTheTargetsTop) {
   placed.translation.x() += 0.05;
   EXPECT_FALSE(CheckStack(placed, {0.06, 0.06, 0.06}, target.world_from_object, target.size_m).success);
   EXPECT_THAT(testing::ErrorOf([&] { PlanStack(scene, 1, 1, StackOptions()); }), ::testing::HasSubstr("both object 1"));
+}
+
+TEST(PickStack, AReconstructedBallIsMeasuredByItsMeshNotItsTurnedBox) {
+  Scene scene = testing::TabletopScene();
+  // A 10 cm ball whose reconstructed axes are turned 40° (any turn fits a ball): its box's top is 2 cm higher.
+  SceneObject& ball = scene.objects[2];
+  ball.size_m = Eigen::Vector3d::Constant(0.1);
+  ball.world_from_object = Rigid3(Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitX())), {0.3, 0, 0.05});
+  ball.mesh_world = MakeSphere(0.05, 3).mesh.Transformed(Sim3(ball.world_from_object));
+  const StackPlan plan = PlanStack(scene, 1, 3, StackOptions());
+  EXPECT_NEAR(plan.placed.translation.z(), 0.1 + 0.03, 1e-3);  // on the ball's top, not 2 cm above it
+  EXPECT_NEAR(plan.placed.translation.x(), 0.3, 2e-3);         // over its cap, not its box's turned top face
+  EXPECT_NEAR(plan.placed.translation.y(), 0, 2e-3);
+}
+
+TEST(PickStack, ATiltedTargetIsCheckedAlongTheVertical) {
+  // A 10 cm cube tilted 30° about x: its top face's centre is 2.5 cm off its centre in y.
+  const Rigid3 target(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitX())), {0, 0, 0.1});
+  const Eigen::Vector3d size = Eigen::Vector3d::Constant(0.1), face = target * Eigen::Vector3d(0, 0, 0.05);
+  const Rigid3 over_face(Eigen::Quaterniond::Identity(), face + Eigen::Vector3d(0, 0, 0.2));
+  StackCheck c = CheckStack(over_face, {0.04, 0.04, 0.04}, target, size, 1);
+  EXPECT_TRUE(c.com_over_top);
+  EXPECT_NEAR(c.com_margin_m, 0.05, 1e-9);
+  // Far up the target's tilted axis is beyond the face seen from above.
+  const Rigid3 up_axis(Eigen::Quaterniond::Identity(), target * Eigen::Vector3d(0, 0, 0.3));
+  c = CheckStack(up_axis, {0.04, 0.04, 0.04}, target, size, 1);
+  EXPECT_FALSE(c.com_over_top);
 }
 
 class TrajectoryFiles : public testing::TempDirTest {};

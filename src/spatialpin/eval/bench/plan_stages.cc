@@ -123,26 +123,22 @@ double Depth(const Hull& h, const Eigen::Vector3d& p) {
   return d;
 }
 
-struct SynthFigures {
-  int trajectories = 0, planned = 0, collision_free = 0, at_goal = 0;
-  int stacks = 0, stacked = 0;
-  double max_penetration_m = 0;
-};
+// scene world <- synth world: the reconstruction's world differs from the generator's.
+Rigid3 SceneWorldFromTruthWorld(const synth::GeneratedScene& g, const Scene& recon) {
+  return recon.world_from_camera * g.scene.world_from_camera.Inverse();
+}
 
-// The deepest penetration of the moving ground-truth mesh (moved rigidly as
-// the trajectory moves the reconstructed object) into the other objects'
-// ground-truth hulls and below the table, over every sample.
-double GroundTruthPenetration(const synth::GeneratedScene& g, const Scene& recon, const Trajectory& tr,
+// The deepest penetration of the moving ground-truth mesh, moved rigidly by
+// each of `motions` (scene world, as the trajectory moves the reconstructed
+// object), into the other objects' ground-truth hulls and below the table.
+double GroundTruthPenetration(const synth::GeneratedScene& g, const Scene& recon, const std::vector<Rigid3>& motions,
                               const std::vector<Hull>& hulls, size_t mover_index) {
-  // scene world <- synth world
-  const Rigid3 scene_from_gt = recon.world_from_camera * g.scene.world_from_camera.Inverse();
+  const Rigid3 scene_from_gt = SceneWorldFromTruthWorld(g, recon);
   const synth::SynthObject& mover = g.scene.objects[mover_index];
   const TriangleMesh moving = mover.primitive.mesh.Transformed(Sim3(scene_from_gt * mover.world_from_object));
-  const Rigid3 start_inv = tr.samples.front().world_from_object.Inverse();
   const Rigid3 gt_from_scene = scene_from_gt.Inverse();
   double worst = 0;
-  for (const TimedPose& s : tr.samples) {
-    const Rigid3 motion = s.world_from_object * start_inv;
+  for (const Rigid3& motion : motions) {
     for (const auto& v : moving.vertices) {
       const Eigen::Vector3d p_gt = gt_from_scene * (motion * v.cast<double>());
       worst = std::max(worst, g.scene.table_z - p_gt.z());
@@ -152,6 +148,35 @@ double GroundTruthPenetration(const synth::GeneratedScene& g, const Scene& recon
   }
   return worst;
 }
+
+// Over every sample of the trajectory.
+double GroundTruthPenetration(const synth::GeneratedScene& g, const Scene& recon, const Trajectory& tr,
+                              const std::vector<Hull>& hulls, size_t mover_index) {
+  const Rigid3 start_inv = tr.samples.front().world_from_object.Inverse();
+  std::vector<Rigid3> motions;
+  for (const TimedPose& s : tr.samples) motions.push_back(s.world_from_object * start_inv);
+  return GroundTruthPenetration(g, recon, motions, hulls, mover_index);
+}
+
+// One line per segment: how the planner had to adjust it.
+std::string SegmentNotes(const Trajectory& tr) {
+  std::string out;
+  for (const TrajectorySegment& s : tr.segments)
+    out += fmt::format(" [seg {}: start +{:.1f} cm, goal +{:.1f} cm ({} resamples), inflation {:.1f}/{:.1f}/{:.1f} cm]",
+                       s.to_waypoint, 100 * s.start_offset_m, 100 * s.goal_offset_m, s.resample_tries,
+                       100 * s.inflation_m.x(), 100 * s.inflation_m.y(), 100 * s.inflation_m.z());
+  return out;
+}
+
+struct SynthFigures {
+  int trajectories = 0, planned = 0, collision_free = 0;
+  int goal_free = 0, goal_free_at_goal = 0;  // the semantic goal is free in ground truth / and was reached
+  int goal_blocked = 0;                      // the semantic goal collides in ground truth
+  int stacks = 0, stacked = 0;
+  double max_penetration_m = 0;
+};
+
+constexpr double kPenetrationTolerance = 0.002;
 
 SynthFigures MeasureSynth(int scenes, const fs::path& dir) {
   SynthFigures f;
@@ -163,45 +188,70 @@ SynthFigures MeasureSynth(int scenes, const fs::path& dir) {
     const fs::path folder = dir / g.scene.name;
     synth::WriteSceneFolder(g, folder, options, 31);
     const Scene recon = ReconstructScene(LoadFrame(folder));
+    const Rigid3 scene_from_gt = SceneWorldFromTruthWorld(g, recon);
     std::vector<Hull> hulls;
     for (const auto& o : g.scene.objects) hulls.push_back(HullOf(o.primitive.mesh.Transformed(Sim3(o.world_from_object))));
     for (size_t m = 0; m < 2 && m < g.scene.objects.size(); ++m) {
       const size_t t = (m + 1) % g.scene.objects.size();
       const int mover = g.scene.objects[m].id, target = g.scene.objects[t].id;
       if (!recon.Find(mover) || !recon.Find(mover)->ok || !recon.Find(target) || !recon.Find(target)->ok) continue;
-      // A two-waypoint task.
+      const std::string task = fmt::format("{}: task {} over {}", g.scene.name, mover, target);
+      // A two-waypoint task, its end compared with the semantic end pose.
       ++f.trajectories;
       try {
         const auto waypoints = PlanWaypoints(TwoWaypointPlan(recon, mover, target), recon);
+        const Rigid3& goal = waypoints.back().world_from_object;
+        const double goal_pen = GroundTruthPenetration(
+            g, recon, {goal * waypoints.front().world_from_object.Inverse()}, hulls, m);
+        const bool blocked = goal_pen > kPenetrationTolerance;
+        f.goal_blocked += blocked;
+        f.goal_free += !blocked;
         const Trajectory tr = PlanTrajectory(recon, mover, waypoints, TrajectoryOptions());
         ++f.planned;
         const double pen = GroundTruthPenetration(g, recon, tr, hulls, m);
         f.max_penetration_m = std::max(f.max_penetration_m, pen);
-        f.collision_free += pen <= 0.002;
-        const Rigid3& end = tr.waypoints.back().resolved;
-        const Rigid3& goal = waypoints.back().world_from_object;
-        f.at_goal += (end.translation - goal.translation).norm() <= 0.01 &&
-                     AngleBetween(end.rotation, goal.rotation) <= 2 * M_PI / 180;
+        f.collision_free += pen <= kPenetrationTolerance;
+        const Rigid3& end = tr.samples.back().world_from_object;
+        const double miss_m = (end.translation - goal.translation).norm();
+        const double miss_rad = AngleBetween(end.rotation, goal.rotation);
+        const bool at_goal = miss_m <= 0.01 && miss_rad <= 2 * M_PI / 180;
+        f.goal_free_at_goal += !blocked && at_goal;
+        if (!at_goal || pen > kPenetrationTolerance)
+          std::fprintf(stderr, "  %s: ends %.1f cm / %.1f deg from the semantic goal (goal %s in ground truth, %.1f mm), "
+                       "penetration %.1f mm;%s\n",
+                       task.c_str(), 100 * miss_m, miss_rad * 180 / M_PI, blocked ? "blocked" : "free", 1e3 * goal_pen,
+                       1e3 * pen, SegmentNotes(tr).c_str());
       } catch (const Error& e) {
-        std::fprintf(stderr, "  %s: task %d over %d: %s\n", g.scene.name.c_str(), mover, target, e.what());
+        std::fprintf(stderr, "  %s: %s\n", task.c_str(), e.what());
       }
       // Pick and stack, checked with the ground truth: the object is released
       // over the target and falls onto it.
       ++f.stacks;
       try {
-        const StackOptions so;
-        const StackPlan plan = PlanStack(recon, mover, target, so);
+        const StackPlan plan = PlanStack(recon, mover, target, StackOptions());
         const Trajectory tr = PlanTrajectory(recon, mover, plan.object_waypoints, TrajectoryOptions());
         const double pen = GroundTruthPenetration(g, recon, tr, hulls, m);
-        const Rigid3 scene_from_gt = recon.world_from_camera * g.scene.world_from_camera.Inverse();
         const Rigid3 motion = tr.samples.back().world_from_object * tr.samples.front().world_from_object.Inverse();
         const synth::ObjectTruth& mt = g.truth[m];
         const synth::ObjectTruth& tt = g.truth[t];
-        const Rigid3 released = scene_from_gt.Inverse() * motion * scene_from_gt * Rigid3(Eigen::Matrix3d(mt.axes_world), mt.center_world);
-        StackCheck c = CheckStack(released, mt.size_m, Rigid3(Eigen::Matrix3d(tt.axes_world), tt.center_world), tt.size_m, 1e9);
+        const Rigid3 gt_motion = scene_from_gt.Inverse() * motion * scene_from_gt;
+        const Rigid3 released = gt_motion * Rigid3(Eigen::Matrix3d(mt.axes_world), mt.center_world);
+        const StackCheck c =
+            CheckStack(released, mt.size_m, Rigid3(Eigen::Matrix3d(tt.axes_world), tt.center_world), tt.size_m, 1e9);
+        // The gap from the meshes: an OBB's lowest or highest corner is off the mesh's for a tilted round object.
+        double released_bottom = 1e9, target_top = -1e9;
+        for (const auto& v : g.scene.objects[m].primitive.mesh.Transformed(Sim3(g.scene.objects[m].world_from_object)).vertices)
+          released_bottom = std::min(released_bottom, (gt_motion * v.cast<double>()).z());
+        for (const auto& v : g.scene.objects[t].primitive.mesh.Transformed(Sim3(g.scene.objects[t].world_from_object)).vertices)
+          target_top = std::max(target_top, static_cast<double>(v.z()));
+        const double gap = released_bottom - target_top;
         // Falling from above is fine (a short drop); going through the target is not.
-        const bool ok = pen <= 0.002 && c.com_over_top && c.height_gap_m >= -0.005 && c.height_gap_m <= 0.05;
+        const bool ok = pen <= kPenetrationTolerance && c.com_over_top && gap >= -0.005 && gap <= 0.05;
         f.stacked += ok;
+        if (!ok)
+          std::fprintf(stderr, "  %s: stack %d onto %d fails: penetration %.1f mm, COM margin %.1f cm, height gap %.1f cm;%s\n",
+                       g.scene.name.c_str(), mover, target, 1e3 * pen, 100 * c.com_margin_m, 100 * gap,
+                       SegmentNotes(tr).c_str());
       } catch (const Error& e) {
         std::fprintf(stderr, "  %s: stack %d onto %d: %s\n", g.scene.name.c_str(), mover, target, e.what());
       }
@@ -216,10 +266,11 @@ BenchSetup SynthTasksStage() {
     const SynthFigures f = MeasureSynth(10, dir->path());
     std::fprintf(stderr,
                  "bench plan.synth_tasks: 10 reconstructed synth scenes: two-waypoint tasks planned %d/%d, "
-                 "collision-free against the ground-truth meshes %d/%d (max penetration %.1f mm), ending within 1 cm "
-                 "and 2 deg of the semantic goal %d/%d; pick and stack succeeded %d/%d\n",
-                 f.planned, f.trajectories, f.collision_free, f.planned, 1e3 * f.max_penetration_m, f.at_goal, f.planned,
-                 f.stacked, f.stacks);
+                 "collision-free against the ground-truth meshes %d/%d (max penetration %.1f mm); semantic goal free "
+                 "in ground truth %d/%d, of those ending within 1 cm and 2 deg of it %d/%d (goal truly blocked: %d); "
+                 "pick and stack succeeded %d/%d\n",
+                 f.planned, f.trajectories, f.collision_free, f.planned, 1e3 * f.max_penetration_m, f.goal_free,
+                 f.trajectories, f.goal_free_at_goal, f.goal_free, f.goal_blocked, f.stacked, f.stacks);
     return BenchBody([] {});
   };
 }
