@@ -7,6 +7,7 @@
 #include "spatialpin/image/image_io.h"
 #include "spatialpin/mesh/glb_writer.h"
 #include "spatialpin/mesh/mesh_io.h"
+#include "spatialpin/models/backends/opencv_inpainter.h"
 #include "spatialpin/reason/scene_outputs.h"
 #include "spatialpin/render/rasterizer.h"
 #include "spatialpin/scene/json_read.h"
@@ -38,8 +39,41 @@ SceneFolder LoadSceneFolder(const fs::path& dir) {
     if (o.ok && !o.mesh_path.empty()) o.mesh_world = ReadMesh(dir / o.mesh_path, MeshUnits::kMetres);
   for (const fs::path& base : {fs::path(f.scene.frame_dir), dir / f.scene.frame_dir})
     for (const char* name : {"rgb.png", "rgb.jpg"})
-      if (f.rgb.empty() && !f.scene.frame_dir.empty() && fs::exists(base / name)) f.rgb = ReadRgb(base / name);
+      if (f.rgb.empty() && !f.scene.frame_dir.empty() && fs::exists(base / name)) {
+        f.rgb = ReadRgb(base / name);
+        f.frame = base;
+      }
   return f;
+}
+
+cv::Mat FrameObjectMask(const SceneFolder& folder, int id) {
+  const fs::path path = folder.frame / "masks" / fmt::format("obj_{}.png", id);
+  if (folder.frame.empty() || folder.rgb.empty() || !fs::exists(path)) return cv::Mat();
+  return ReadMask(path, folder.rgb.size());
+}
+
+cv::Mat InpaintMovingObject(const Scene& scene, const cv::Mat& rgb, int object_id, const cv::Mat& mask) {
+  if (rgb.empty()) return cv::Mat();
+  cv::Mat hole;
+  if (!mask.empty()) {
+    if (mask.size() != rgb.size()) throw Error("plan: the moving object's mask is not the size of the input image");
+    hole = mask != 0;
+  } else {
+    const SceneObject* o = scene.Find(object_id);
+    if (!o || o->mesh_world.empty()) throw Error(fmt::format("plan: object {} has no mesh to find its pixels", object_id));
+    RenderLayers layers;
+    layers.mask = false;
+    layers.ids = true;
+    std::vector<RenderItem> items;
+    for (const SceneObject& other : scene.objects)  // the others, so that only its visible pixels are filled
+      if (other.ok && !other.mesh_world.empty())
+        items.push_back({&other.mesh_world, Sim3(scene.world_from_camera.Inverse()), other.id});
+    hole = Render(items, scene.camera, layers).ids == object_id;
+    if (hole.size() != rgb.size()) cv::resize(hole, hole, rgb.size(), 0, 0, cv::INTER_NEAREST);
+  }
+  // A few pixels more: the silhouette's and the mask's edges blend into the background.
+  cv::dilate(hole, hole, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
+  return OpenCvInpainter(OpenCvInpainter::Method::kTelea).Inpaint(rgb, hole);
 }
 
 void WriteTrajectoryGlb(const Scene& scene, const Trajectory& trajectory, const fs::path& path) {
@@ -72,7 +106,8 @@ void WriteTrajectoryGlb(const Scene& scene, const Trajectory& trajectory, const 
   WriteGlb(path, glb);
 }
 
-cv::Mat RenderTrajectoryFrame(const Scene& scene, const cv::Mat& rgb, const Trajectory& trajectory, size_t index) {
+cv::Mat RenderTrajectoryFrame(const Scene& scene, const cv::Mat& background, const Trajectory& trajectory,
+                              size_t index) {
   const SceneObject& moving = Moving(scene, trajectory);
   if (index >= trajectory.samples.size()) throw Error("plan: frame index beyond the trajectory");
   const PinholeCamera& camera = scene.camera;
@@ -89,7 +124,8 @@ cv::Mat RenderTrajectoryFrame(const Scene& scene, const cv::Mat& rgb, const Traj
   RenderLayers layers;
   layers.ids = layers.color = true;
   const RenderResult r = Render(items, camera, layers);
-  cv::Mat frame = rgb.empty() ? cv::Mat(camera.height, camera.width, CV_8UC3, cv::Scalar(40, 40, 40)) : rgb.clone();
+  cv::Mat frame = background.empty() ? cv::Mat(camera.height, camera.width, CV_8UC3, cv::Scalar(40, 40, 40))
+                                     : background.clone();
   if (frame.size() != r.color.size()) cv::resize(frame, frame, r.color.size());
   const cv::Mat mine = r.ids == moving.id;
   r.color.copyTo(frame, mine);
@@ -97,19 +133,21 @@ cv::Mat RenderTrajectoryFrame(const Scene& scene, const cv::Mat& rgb, const Traj
 }
 
 fs::path WriteTrajectoryVideo(const Scene& scene, const cv::Mat& rgb, const Trajectory& trajectory,
-                              const fs::path& mp4_path) {
+                              const fs::path& mp4_path, const cv::Mat& mask) {
+  const cv::Mat background = InpaintMovingObject(scene, rgb, trajectory.object, mask);
   const double fps = trajectory.sample_rate_hz > 0 ? trajectory.sample_rate_hz : 30.0;
   const cv::Size size(scene.camera.width, scene.camera.height);
   cv::VideoWriter writer(mp4_path.string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, size);
   if (writer.isOpened()) {
-    for (size_t i = 0; i < trajectory.samples.size(); ++i) writer.write(RenderTrajectoryFrame(scene, rgb, trajectory, i));
+    for (size_t i = 0; i < trajectory.samples.size(); ++i)
+      writer.write(RenderTrajectoryFrame(scene, background, trajectory, i));
     writer.release();
     if (fs::exists(mp4_path) && fs::file_size(mp4_path) > 0) return mp4_path;
   }
   const fs::path frames = mp4_path.parent_path() / (mp4_path.stem().string() + "_frames");
   fs::create_directories(frames);
   for (size_t i = 0; i < trajectory.samples.size(); ++i)
-    WriteRgb(frames / fmt::format("frame_{:05d}.png", i), RenderTrajectoryFrame(scene, rgb, trajectory, i));
+    WriteRgb(frames / fmt::format("frame_{:05d}.png", i), RenderTrajectoryFrame(scene, background, trajectory, i));
   return frames;
 }
 
@@ -118,7 +156,9 @@ fs::path WriteTrajectoryOutputs(const SceneFolder& folder, const Trajectory& tra
   fs::create_directories(out_dir);
   WriteJsonFileAtomic(out_dir / "trajectory.json", TrajectoryToJson(trajectory));
   WriteTrajectoryGlb(folder.scene, trajectory, out_dir / "animation.glb");
-  return video ? WriteTrajectoryVideo(folder.scene, folder.rgb, trajectory, out_dir / "video.mp4") : fs::path();
+  return video ? WriteTrajectoryVideo(folder.scene, folder.rgb, trajectory, out_dir / "video.mp4",
+                                      FrameObjectMask(folder, trajectory.object))
+               : fs::path();
 }
 
 }  // namespace spatialpin

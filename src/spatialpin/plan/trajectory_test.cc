@@ -5,10 +5,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "spatialpin/image/image_io.h"
 #include "spatialpin/mesh/primitives.h"
 #include "spatialpin/plan/pick_stack.h"
 #include "spatialpin/plan/plan_outputs.h"
 #include "spatialpin/plan/plan_test_scene.h"
+#include "spatialpin/render/rasterizer.h"
 #include "spatialpin/util/expect_error_test.h"
 #include "spatialpin/util/temp_dir_test.h"
 
@@ -149,16 +151,22 @@ TEST(PickStack, ATiltedTargetIsCheckedAlongTheVertical) {
   EXPECT_FALSE(c.com_over_top);
 }
 
-class TrajectoryFiles : public testing::TempDirTest {};
+class TrajectoryFiles : public testing::TempDirTest {
+ protected:
+  static SceneFolder CameraFolder() {
+    SceneFolder folder;
+    folder.scene = testing::TabletopScene();
+    folder.scene.camera = PinholeCamera::FromVerticalFov(55 * M_PI / 180, 160, 120);
+    // Camera 1 m in front (-y), looking along +y: camera z = world y, camera y = world -z.
+    Eigen::Matrix3d world_R_camera;
+    world_R_camera << 1, 0, 0, 0, 0, 1, 0, -1, 0;
+    folder.scene.world_from_camera = Rigid3(world_R_camera, Eigen::Vector3d(0, -1, 0.1));
+    return folder;
+  }
+};
 
 TEST_F(TrajectoryFiles, JsonGlbAndVideoAreWritten) {
-  SceneFolder folder;
-  folder.scene = testing::TabletopScene();
-  folder.scene.camera = PinholeCamera::FromVerticalFov(55 * M_PI / 180, 160, 120);
-  // Camera 1 m in front (-y), looking along +y: camera z = world y, camera y = world -z.
-  Eigen::Matrix3d world_R_camera;
-  world_R_camera << 1, 0, 0, 0, 0, 1, 0, -1, 0;
-  folder.scene.world_from_camera = Rigid3(world_R_camera, Eigen::Vector3d(0, -1, 0.1));
+  SceneFolder folder = CameraFolder();
   const auto w = Waypoints(folder.scene, "translate_tar_obj(1, 3, [0, 0, 10])\n");
   const Trajectory tr = PlanTrajectory(folder.scene, 1, w, TrajectoryOptions());
   const auto video = WriteTrajectoryOutputs(folder, tr, dir_, true);
@@ -176,6 +184,39 @@ TEST_F(TrajectoryFiles, JsonGlbAndVideoAreWritten) {
   };
   EXPECT_NEAR(centroid_u(first), 80, 8);
   EXPECT_GT(centroid_u(last), 100);
+}
+
+TEST_F(TrajectoryFiles, TheObjectsStartPixelsAreInpaintedAway) {
+  SceneFolder folder = CameraFolder();
+  const Scene& scene = folder.scene;
+  // The input image: grey table, the moving cube green where the camera sees it.
+  RenderLayers layers;
+  layers.ids = true;
+  std::vector<RenderItem> items;
+  for (const SceneObject& o : scene.objects) items.push_back({&o.mesh_world, Sim3(scene.world_from_camera.Inverse()), o.id});
+  const cv::Mat start_px = Render(items, scene.camera, layers).ids == 1;
+  ASSERT_GT(cv::countNonZero(start_px), 30);
+  cv::Mat rgb(scene.camera.height, scene.camera.width, CV_8UC3, cv::Scalar(120, 120, 120));
+  rgb.setTo(cv::Scalar(0, 255, 0), start_px);
+  const auto w = Waypoints(scene, "translate_tar_obj(1, 3, [0, 0, 10])\n");
+  const Trajectory tr = PlanTrajectory(scene, 1, w, TrajectoryOptions());
+  const size_t n = tr.samples.size() - 1;  // the cube is over cube 3 by then, away from its start pixels
+  const auto green_share = [&](const cv::Mat& frame) {
+    cv::Mat green;
+    cv::inRange(frame, cv::Scalar(0, 200, 0), cv::Scalar(80, 255, 80), green);
+    return static_cast<double>(cv::countNonZero(green & start_px)) / cv::countNonZero(start_px);
+  };
+  EXPECT_GT(green_share(RenderTrajectoryFrame(scene, rgb, tr, n)), 0.9);  // drawn over the raw image: seen twice
+  // Filled from the silhouette of the mesh, and from the segmenter's mask when the frame has one.
+  EXPECT_LT(green_share(RenderTrajectoryFrame(scene, InpaintMovingObject(scene, rgb, 1), tr, n)), 0.02);
+  EXPECT_LT(green_share(RenderTrajectoryFrame(scene, InpaintMovingObject(scene, rgb, 1, start_px), tr, n)), 0.02);
+  // The frame folder's mask is the one used.
+  std::filesystem::create_directories(dir_ / "frame" / "masks");
+  WriteMask(dir_ / "frame" / "masks" / "obj_1.png", start_px);
+  folder.rgb = rgb;
+  folder.frame = dir_ / "frame";
+  EXPECT_EQ(cv::countNonZero(FrameObjectMask(folder, 1) != start_px), 0);
+  EXPECT_TRUE(FrameObjectMask(folder, 3).empty());
 }
 
 }  // namespace
