@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "spatialpin/mesh/primitives.h"
 #include "spatialpin/plan/plan_test_scene.h"
 
 namespace spatialpin {
@@ -17,6 +20,31 @@ TEST(TriangleBoxOverlap, SeparatingAxes) {
   // Its bounding box overlaps the box, but its plane x + y + z = 0.35 passes the corner (0.3 away).
   EXPECT_FALSE(TriangleBoxOverlap({0.35, 0, 0}, {0, 0.35, 0}, {0, 0, 0.35}, h));
   EXPECT_TRUE(TriangleBoxOverlap({0.25, 0, 0}, {0, 0.25, 0}, {0, 0, 0.25}, h));
+}
+
+TEST(PointTriangleDistance, EachVoronoiRegion) {
+  const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  EXPECT_NEAR(PointTriangleDistance({0.2, 0.2, 0.5}, a, b, c), 0.5, 1e-12);         // over the face
+  EXPECT_NEAR(PointTriangleDistance({-1, -1, 0}, a, b, c), std::sqrt(2.0), 1e-12);  // vertex a
+  EXPECT_NEAR(PointTriangleDistance({2, 0, 0}, a, b, c), 1, 1e-12);                 // vertex b
+  EXPECT_NEAR(PointTriangleDistance({0, 3, 0}, a, b, c), 2, 1e-12);                 // vertex c
+  EXPECT_NEAR(PointTriangleDistance({0.5, -2, 0}, a, b, c), 2, 1e-12);              // edge ab
+  EXPECT_NEAR(PointTriangleDistance({-3, 0.5, 0}, a, b, c), 3, 1e-12);              // edge ac
+  EXPECT_NEAR(PointTriangleDistance({1, 1, 0}, a, b, c), std::sqrt(0.5), 1e-12);    // edge bc
+}
+
+TEST(ShapeCollision, ABallIsHeldByItsBallWhereItsBoxesMeetACorner) {
+  Scene scene = testing::TabletopScene();
+  // Object 1 as a 6 cm ball set diagonally off cube 3's vertical edge, 3.3 cm from it: the corners of its
+  // boxes (OBB and world box alike, 3 cm half sides) reach into the cube, the ball does not.
+  SceneObject& ball = scene.objects[0];
+  const double d = 0.033 / std::sqrt(2.0);
+  ball.world_from_object = Rigid3(Eigen::Quaterniond::Identity(), {0.26 - d, -0.04 - d, 0.04});
+  ball.mesh_world = MakeSphere(0.03, 3).mesh.Transformed(Sim3(ball.world_from_object));
+  const ShapeCollision fine(scene, 1);
+  EXPECT_TRUE(fine.PoseFree(ball.world_from_object));
+  EXPECT_FALSE(
+      fine.PoseFree(Rigid3(ball.world_from_object.rotation, ball.Center() + Eigen::Vector3d(0.003, 0.003, 0))));
 }
 
 TEST(ShapeCollision, PosesAndMotionsAgainstTheOtherMeshes) {
