@@ -12,6 +12,7 @@
 #include "spatialpin/cli/cli_run_test.h"
 #include "spatialpin/scene/json_read.h"
 #include "spatialpin/util/temp_dir_test.h"
+
 #include "spatialpin/models/fake_openai_server_test.h"  // last: httplib
 
 namespace spatialpin {
@@ -55,10 +56,10 @@ TEST_F(StackCommand, TheVlmPolicysHeightsPlanLikeTheSameHeightsGivenDirectly) {
   EXPECT_NEAR(v["grasp_reasoning"]["drop_height_m"].get<double>(), 0.025, 1e-12);
   EXPECT_THAT(v["grasp_reasoning"]["reasoning"].get<std::string>(), HasSubstr("light rigid box"));
 
-  const auto direct = RunCli("stack " + Quote(dir_ / "scene") +
-                                 " --pick 1 --onto 2 --no-video --grasp-fraction 0.3 --drop-height-cm 2.5 -o " +
-                                 Quote(dir_ / "direct"),
-                             dir_);
+  const auto direct =
+      RunCli("stack " + Quote(dir_ / "scene") +
+                 " --pick 1 --onto 2 --no-video --grasp-fraction 0.3 --drop-height-cm 2.5 -o " + Quote(dir_ / "direct"),
+             dir_);
   ASSERT_EQ(direct.code, 0) << direct.err;
   const nlohmann::json d = ReadJsonFile(dir_ / "direct" / "stack.json");
   EXPECT_EQ(d["policy"], "direct-3d");
@@ -72,10 +73,10 @@ TEST_F(StackCommand, TheVlmPolicyRefusesHandGivenHeightsAndReportsABadReply) {
                            dir_);
   EXPECT_EQ(both.code, 1);
   EXPECT_THAT(both.err, HasSubstr("leave out --grasp-fraction and --drop-height-cm"));
-  FakeOpenAiServer server({{200, CompletionBody("Three objects on a table.")},
-                           {200, CompletionBody("Grip: normal\nDrop height: 1 cm")}});
-  const auto bad = RunCli("stack " + Quote(dir_ / "scene") + " --pick 1 --onto 2 --policy vlm -o " + Quote(dir_ / "bad") +
-                              " --vlm-base-url " + server.BaseUrl() + " --vlm-model m",
+  FakeOpenAiServer server(
+      {{200, CompletionBody("Three objects on a table.")}, {200, CompletionBody("Grip: normal\nDrop height: 1 cm")}});
+  const auto bad = RunCli("stack " + Quote(dir_ / "scene") + " --pick 1 --onto 2 --policy vlm -o " +
+                              Quote(dir_ / "bad") + " --vlm-base-url " + server.BaseUrl() + " --vlm-model m",
                           dir_);
   EXPECT_EQ(bad.code, 1);
   EXPECT_THAT(bad.err, HasSubstr("VLM stage 'grasp': the reply gives no grasp height"));

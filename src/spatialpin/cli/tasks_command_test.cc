@@ -14,6 +14,7 @@
 #include "spatialpin/reason/prompt_library.h"
 #include "spatialpin/scene/json_read.h"
 #include "spatialpin/util/temp_dir_test.h"
+
 #include "spatialpin/models/fake_openai_server_test.h"  // last: httplib
 
 namespace spatialpin {
@@ -51,7 +52,8 @@ TEST(TasksPrompt, TheMotionPromptsExampleStepsParseAsTheFourManipulations) {
 }
 
 TEST_F(TasksCommand, ProposesPlansEveryTaskAndReplaysOffline) {
-  ASSERT_EQ(RunCli("synth --scenes 1 --seed 4 --min-objects 2 --max-objects 2 -o " + Quote(dir_ / "synth"), dir_).code, 0);
+  ASSERT_EQ(RunCli("synth --scenes 1 --seed 4 --min-objects 2 --max-objects 2 -o " + Quote(dir_ / "synth"), dir_).code,
+            0);
   const fs::path frame = dir_ / "synth" / "scene_0000";
   const std::vector<ScriptedReply> script = {
       {200, CompletionBody("Object 0: name=first thing; color=red; texture=matte; location=left\n"
@@ -64,11 +66,13 @@ TEST_F(TasksCommand, ProposesPlansEveryTaskAndReplaysOffline) {
                            "Description: Do something with it.\n\n"
                            "Task name: Spin in place\nManipulating object: 0\nInteracting object: 0\n"
                            "Description: Turn object 0 a quarter turn.")},
-      {200, CompletionBody("1. translate_tar_obj: Move Manipulating Object [0] to [0, 0, 40] cm relative to Target "
-                           "Object [1]'s local [x, y, z] axes.\n2. rotate_wref: Rotate Manipulating Object [0] relative "
-                           "to Target Object [1] around [pitch] axis by [30] degrees.")},
+      {200,
+       CompletionBody("1. translate_tar_obj: Move Manipulating Object [0] to [0, 0, 40] cm relative to Target "
+                      "Object [1]'s local [x, y, z] axes.\n2. rotate_wref: Rotate Manipulating Object [0] relative "
+                      "to Target Object [1] around [pitch] axis by [30] degrees.")},
       {200, CompletionBody("I would carefully pick it up and see what happens.")},
-      {200, CompletionBody("1. rotate_self: Rotate Manipulating Object [0] around its local axis [z] by [90] degrees.")},
+      {200,
+       CompletionBody("1. rotate_self: Rotate Manipulating Object [0] around its local axis [z] by [90] degrees.")},
   };
   const std::string common = "tasks " + Quote(frame) + " --object 0 --no-video ";
   {
@@ -122,7 +126,8 @@ TEST_F(TasksCommand, ProposesPlansEveryTaskAndReplaysOffline) {
   EXPECT_TRUE(fs::exists(dir_ / "live" / "scene" / "scene.json"));
 
   // Offline, from the cassette: the same tasks and plans.
-  const auto replay = RunCli(common + "-o " + Quote(dir_ / "replay") + " --vlm-replay " + Quote(dir_ / "cassette"), dir_);
+  const auto replay =
+      RunCli(common + "-o " + Quote(dir_ / "replay") + " --vlm-replay " + Quote(dir_ / "cassette"), dir_);
   ASSERT_EQ(replay.code, 0) << replay.err;
   const nlohmann::json again = ReadJsonFile(dir_ / "replay" / "tasks.json");
   ASSERT_EQ(again["tasks"].size(), 3u);
@@ -135,10 +140,11 @@ TEST_F(TasksCommand, ProposesPlansEveryTaskAndReplaysOffline) {
 }
 
 TEST_F(TasksCommand, AnUnusableTasksReplyFailsNamingTheStage) {
-  ASSERT_EQ(RunCli("synth --scenes 1 --seed 4 --min-objects 2 --max-objects 2 -o " + Quote(dir_ / "synth"), dir_).code, 0);
+  ASSERT_EQ(RunCli("synth --scenes 1 --seed 4 --min-objects 2 --max-objects 2 -o " + Quote(dir_ / "synth"), dir_).code,
+            0);
   ASSERT_EQ(RunCli("scene " + Quote(dir_ / "synth" / "scene_0000") + " -o " + Quote(dir_ / "scene"), dir_).code, 0);
-  FakeOpenAiServer server({{200, CompletionBody("Two objects stand on a table.")},
-                           {200, CompletionBody("What a lovely table.")}});
+  FakeOpenAiServer server(
+      {{200, CompletionBody("Two objects stand on a table.")}, {200, CompletionBody("What a lovely table.")}});
   const auto r = RunCli("tasks " + Quote(dir_ / "scene") + " --object 1 -o " + Quote(dir_ / "out") +
                             " --vlm-base-url " + server.BaseUrl() + " --vlm-model m",
                         dir_);
