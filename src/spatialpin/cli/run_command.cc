@@ -17,6 +17,7 @@
 #include "spatialpin/eval/run/run_input.h"
 #include "spatialpin/eval/run/run_stages.h"
 #include "spatialpin/eval/run/stage_runner.h"
+#include "spatialpin/eval/run/tasks_stage.h"
 #include "spatialpin/scene/json_read.h"
 #include "spatialpin/util/error.h"
 
@@ -26,7 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // Stage numbers are fixed, so folder names stay put when optional stages are left out.
-enum StageNumber { kInput = 0, kScene = 1, kContext = 2, kAnswers = 3, kPlan = 4, kReport = 5 };
+enum StageNumber { kInput = 0, kScene = 1, kContext = 2, kAnswers = 3, kPlan = 4, kTasks = 5, kReport = 6 };
 
 std::string BackendText(const nlohmann::json& describe) {
   std::string s;
@@ -62,12 +63,12 @@ void RegisterRunCommand(CLI::App& app) {
     std::vector<std::string> questions;
     int object = -1;
     uint64_t plan_seed = 1;
-    bool force = false, no_video = false, plain = false;
+    bool force = false, no_video = false, plain = false, tasks = false;
     SceneFlags scene;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "run", "Every stage from an image or frame folder to a report: input, scene, context, answers, plan, "
+      "run", "Every stage from an image or frame folder to a report: input, scene, context, answers, plan, tasks, "
              "report.html; unchanged stages are skipped on a re-run");
   cmd->add_option("input", a->input, "An image file (PNG, JPEG, ...) or a frame folder")->required();
   cmd->add_option("-o,--out", a->out, "Output folder: OUT/<nn>_<stage>/ and OUT/report.html")->required();
@@ -77,11 +78,13 @@ void RegisterRunCommand(CLI::App& app) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_option("--plan", a->plan, "A motion plan (text as a model writes it, or .json) to turn into a trajectory");
   cmd->add_option("--object", a->object, "With --plan: the manipulating object id (default: the plan's)");
-  cmd->add_option("--plan-seed", a->plan_seed, "With --plan: seed for the obstacle clusters and RRT*")
+  cmd->add_option("--plan-seed", a->plan_seed, "With --plan or --tasks: seed for the obstacle clusters and RRT*")
       ->capture_default_str();
-  cmd->add_flag("--no-video", a->no_video, "With --plan: skip the rendered video");
+  cmd->add_flag("--tasks", a->tasks,
+                "Let the VLM propose robot tasks for every object and plan each one (implies --vlm; see --vlm-*)");
+  cmd->add_flag("--no-video", a->no_video, "With --plan or --tasks: skip the rendered videos");
   cmd->add_option("--from", a->from, "Re-run this stage and every later one even when unchanged: "
-                                     "input | scene | context | answers | plan | report");
+                                     "input | scene | context | answers | plan | tasks | report");
   cmd->add_flag("--plain-progress", a->plain, "Progress as plain lines even on a terminal");
   cmd->add_flag("--force", a->force, "Write into a non-empty folder that holds no earlier run");
   // Here --depth is an image input's depth *file* (it means the sensor depth
@@ -93,6 +96,7 @@ void RegisterRunCommand(CLI::App& app) {
                   ".tif float metres); other depth backends: --config");
   cmd->callback([a, cmd] {
     if (!a->depth.empty()) a->scene.depth = "sensor";
+    a->scene.vlm = a->scene.vlm || a->tasks;
     const ScenePipeline pipeline(a->scene, *cmd);  // bad backend names fail before anything is written
     RunInput input{fs::absolute(a->input), {}, {}};
     if (!a->depth.empty()) input.depth = fs::absolute(a->depth);
@@ -144,6 +148,18 @@ void RegisterRunCommand(CLI::App& app) {
                         {{"object", a->object}, {"seed", a->plan_seed}, {"video", !a->no_video}},
                         "waypoints, RRT* (OMPL), spline smoothing", [plan, scene_dir](const StageContext& ctx) {
                           return WritePlanStage(scene_dir, plan, ctx.dir, ctx.progress);
+                        }});
+    }
+    if (a->tasks) {
+      TaskDiscoveryOptions options;
+      options.trajectory.seed = a->plan_seed;
+      options.video = !a->no_video;
+      stages.push_back({kTasks, "tasks", {scene_dir}, {{"seed", a->plan_seed}, {"video", !a->no_video}},
+                        "vlm " + pipeline.vlm()->Name() + "; waypoints, RRT* (OMPL), spline smoothing",
+                        [&pipeline, options, scene_dir](const StageContext& ctx) {
+                          // A new conversation on the saved scene: its context stage, then the task stages.
+                          const auto conversation = pipeline.LoadOrReconstruct(scene_dir).conversation;
+                          return WriteTasksStage(scene_dir, *conversation, options, ctx.dir, ctx.progress);
                         }});
     }
     std::vector<fs::path> report_inputs;

@@ -28,7 +28,7 @@ using spatialpin::testing::Quote;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-const char* const kStages[] = {"00_input", "01_scene", "02_context", "03_answers", "04_plan", "05_report"};
+const char* const kStages[] = {"00_input", "01_scene", "02_context", "03_answers", "04_plan", "06_report"};
 
 class RunCommand : public ::testing::Test {
  protected:
@@ -115,13 +115,13 @@ TEST_F(RunCommand, ReRunsSkipUnchangedStagesAQuestionRerunsAnswersAndFromReruns)
   const CliResult question = Run(RunArgs("Is object 2 left of object 1?"));
   ASSERT_EQ(question.code, 0) << question.err;
   const auto after_question = Manifests();
-  EXPECT_EQ(Changed(before, after_question), (std::vector<std::string>{"03_answers", "05_report"}));
+  EXPECT_EQ(Changed(before, after_question), (std::vector<std::string>{"03_answers", "06_report"}));
   EXPECT_THAT(ReadFileBytes(Out() / "report.html"), HasSubstr("Is object 2 left of object 1?"));
 
   const CliResult from = Run(RunArgs("Is object 2 left of object 1?", "--from scene"));
   ASSERT_EQ(from.code, 0) << from.err;
   EXPECT_EQ(Changed(after_question, Manifests()),
-            (std::vector<std::string>{"01_scene", "02_context", "03_answers", "04_plan", "05_report"}));
+            (std::vector<std::string>{"01_scene", "02_context", "03_answers", "04_plan", "06_report"}));
   EXPECT_EQ(nlohmann::json::parse(ReadFileBytes(Out() / "01_scene" / "manifest.json"))["why_run"], "--from scene");
 }
 

@@ -128,15 +128,22 @@ Rigid3 SceneWorldFromTruthWorld(const synth::GeneratedScene& g, const Scene& rec
   return recon.world_from_camera * g.scene.world_from_camera.Inverse();
 }
 
-// The deepest penetration of the moving ground-truth mesh, moved rigidly by
-// each of `motions` (scene world, as the trajectory moves the reconstructed
-// object), into the other objects' ground-truth hulls and below the table.
+// The deepest penetration between the moving ground-truth mesh, moved rigidly
+// by each of `motions` (scene world, as the trajectory moves the
+// reconstructed object), and the other objects' ground-truth meshes: its
+// vertices in their hulls or below the table, and their vertices in its hull
+// (a corner poking into a face between the vertices).
 double GroundTruthPenetration(const synth::GeneratedScene& g, const Scene& recon, const std::vector<Rigid3>& motions,
                               const std::vector<Hull>& hulls, size_t mover_index) {
   const Rigid3 scene_from_gt = SceneWorldFromTruthWorld(g, recon);
   const synth::SynthObject& mover = g.scene.objects[mover_index];
   const TriangleMesh moving = mover.primitive.mesh.Transformed(Sim3(scene_from_gt * mover.world_from_object));
   const Rigid3 gt_from_scene = scene_from_gt.Inverse();
+  std::vector<Eigen::Vector3d> others;  // ground-truth world
+  for (size_t k = 0; k < g.scene.objects.size(); ++k)
+    if (k != mover_index)
+      for (const auto& v : g.scene.objects[k].primitive.mesh.Transformed(Sim3(g.scene.objects[k].world_from_object)).vertices)
+        others.push_back(v.cast<double>());
   double worst = 0;
   for (const Rigid3& motion : motions) {
     for (const auto& v : moving.vertices) {
@@ -145,6 +152,8 @@ double GroundTruthPenetration(const synth::GeneratedScene& g, const Scene& recon
       for (size_t k = 0; k < hulls.size(); ++k)
         if (k != mover_index) worst = std::max(worst, Depth(hulls[k], p_gt));
     }
+    const Rigid3 start_from_now = (gt_from_scene * motion * scene_from_gt).Inverse();  // ground-truth world
+    for (const auto& q : others) worst = std::max(worst, Depth(hulls[mover_index], start_from_now * q));
   }
   return worst;
 }

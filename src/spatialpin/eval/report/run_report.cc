@@ -69,6 +69,7 @@ class Report {
     Context();
     Answers();
     Plan();
+    Tasks();
     Timings();
     Provenance();
     h_ += "</body></html>\n";
@@ -103,16 +104,28 @@ class Report {
   void LoadScene() {
     if (const ReportStage* s = Stage("scene"); s && fs::exists(s->dir / "scene.json"))
       scene_ = ReadSceneJson(s->dir / "scene.json");
-    if (const ReportStage* s = Stage("plan"); s && fs::exists(s->dir / "trajectory.json")) {
-      const nlohmann::json t = ReadJsonFile(s->dir / "trajectory.json");
-      const JsonAt at(t, (s->dir / "trajectory.json").string());
-      MapPath path;
-      path.object = at["object"].Int();
-      path.duration_s = at["duration_s"].Number();
-      const JsonAt poses = at["poses"];
-      for (size_t i = 0; i < poses.ArraySize(); ++i) path.points_m.push_back(poses[i]["position_m"].Vec3());
-      path_ = std::move(path);
-    }
+    if (const ReportStage* s = Stage("plan"); s && fs::exists(s->dir / "trajectory.json"))
+      path_ = PathOf(s->dir / "trajectory.json");
+  }
+
+  static MapPath PathOf(const fs::path& trajectory_json) {
+    const nlohmann::json t = ReadJsonFile(trajectory_json);
+    const JsonAt at(t, trajectory_json.string());
+    MapPath path;
+    path.object = at["object"].Int();
+    path.duration_s = at["duration_s"].Number();
+    const JsonAt poses = at["poses"];
+    for (size_t i = 0; i < poses.ArraySize(); ++i) path.points_m.push_back(poses[i]["position_m"].Vec3());
+    return path;
+  }
+
+  void Media(const fs::path& dir) {
+    if (fs::exists(dir / "video.mp4"))
+      h_ += "<p><video controls=\"controls\" width=\"480\" src=\"" + E(Rel(dir / "video.mp4")) +
+            "\"></video><br/><a href=\"" + E(Rel(dir / "video.mp4")) +
+            "\">video.mp4</a> (MPEG-4 part 2: if the browser does not play it, open it in a media player)</p>";
+    if (fs::exists(dir / "animation.glb"))
+      h_ += "<p><a href=\"" + E(Rel(dir / "animation.glb")) + "\">animation.glb</a> (glTF, animated)</p>";
   }
 
   void Input() {
@@ -244,13 +257,40 @@ class Report {
     if (!frames.empty()) h_ += "<div>";
     for (const fs::path& f : frames) Image(f, "execution " + f.stem().string(), "thumb");
     if (!frames.empty()) h_ += "</div>";
-    if (fs::exists(s->dir / "video.mp4"))
-      h_ += "<p><video controls=\"controls\" width=\"480\" src=\"" + E(Rel(s->dir / "video.mp4")) +
-            "\"></video><br/><a href=\"" + E(Rel(s->dir / "video.mp4")) +
-            "\">video.mp4</a> (MPEG-4 part 2: if the browser does not play it, open it in a media player)</p>";
-    if (fs::exists(s->dir / "animation.glb"))
-      h_ += "<p><a href=\"" + E(Rel(s->dir / "animation.glb")) + "\">animation.glb</a> (glTF, animated)</p>";
+    Media(s->dir);
     Prov("plan", "The trajectory");
+  }
+
+  // The VLM's proposed tasks (tasks.json), each with its status, and for a
+  // planned one its path over the top-down map and its video.
+  void Tasks() {
+    const ReportStage* s = Stage("tasks");
+    if (!s || !fs::exists(s->dir / "tasks.json")) return;
+    const nlohmann::json tasks = ReadJsonFile(s->dir / "tasks.json");
+    h_ += "<h2>Proposed tasks</h2><table><tr><th>task</th><th>object → with</th><th>description</th>"
+          "<th>outcome</th></tr>";
+    for (const auto& t : tasks.value("tasks", nlohmann::json::array())) {
+      const bool planned = Str(t, "status") == "planned";
+      const std::string outcome =
+          planned ? fmt::format("planned: {} steps, path {} cm, {} s", t.value("steps", 0),
+                                FormatFixed(100 * Num(t, "path_length_m"), 1), FormatFixed(Num(t, "duration_s"), 2))
+                  : "failed: " + Str(t, "error");
+      h_ += "<tr><td>" + E(Str(t, "name")) + "</td><td>" +
+            fmt::format("{} → {}", t.value("manipulating_object", -1), t.value("interacting_object", -1)) +
+            "</td><td>" + E(Str(t, "description")) + "</td><td>" + E(outcome) + "</td></tr>";
+    }
+    h_ += "</table>";
+    for (const auto& o : tasks.value("objects", nlohmann::json::array()))
+      if (o.contains("error"))
+        h_ += "<p>Object " + std::to_string(o.value("id", -1)) + ": no tasks: " + E(Str(o, "error")) + "</p>";
+    for (const auto& t : tasks.value("tasks", nlohmann::json::array())) {
+      const fs::path dir = s->dir / "tasks" / Str(t, "folder");
+      if (Str(t, "status") != "planned" || !fs::exists(dir / "trajectory.json")) continue;
+      h_ += "<h3>" + E(Str(t, "name")) + "</h3>";
+      if (scene_) h_ += "<div>" + TopDownSvg(*scene_, PathOf(dir / "trajectory.json")) + "</div>";
+      Media(dir);
+    }
+    Prov("tasks", "Tasks proposed and motion-planned by the VLM, each trajectory planned by RRT*");
   }
 
   void Timings() {

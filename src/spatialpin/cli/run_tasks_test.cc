@@ -1,0 +1,67 @@
+// `spatialpin run --tasks` against a real OpenAI-compatible server on
+// loopback: the tasks stage proposes and plans, an object whose proposal
+// fails keeps its reason, and the report shows both.
+
+#include <filesystem>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "spatialpin/cli/cli_run_test.h"
+#include "spatialpin/eval/report/html_check_test.h"
+#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/temp_dir_test.h"
+
+#include "spatialpin/models/fake_openai_server_test.h"  // last: httplib
+
+namespace spatialpin {
+namespace {
+namespace fs = std::filesystem;
+using spatialpin::testing::CompletionBody;
+using spatialpin::testing::FakeOpenAiServer;
+using spatialpin::testing::Quote;
+using spatialpin::testing::RunCli;
+using ::testing::HasSubstr;
+
+class RunTasks : public spatialpin::testing::TempDirTest {};
+
+TEST_F(RunTasks, TheTasksStagePlansWhatItCanAndTheReportShowsEveryOutcome) {
+  ASSERT_EQ(RunCli("synth --scenes 1 --seed 4 --min-objects 2 --max-objects 2 -o " + Quote(dir_ / "synth"), dir_).code, 0);
+  FakeOpenAiServer server({
+      {200, CompletionBody("Object 0: name=first thing; color=red; texture=matte; location=left\n"
+                           "Object 1: name=second thing; color=blue; texture=glossy; location=right")},
+      {200, CompletionBody("Visual cues: a table seen at an angle.\nConclusion: horizontal")},
+      {200, CompletionBody("Two objects stand on a table.")},
+      // The tasks stage: the context on the saved scene, then object 0's tasks and plan, then object 1's.
+      {200, CompletionBody("Two objects stand on a table.")},
+      {200, CompletionBody("Task name: Spin in place\nManipulating object: 0\nInteracting object: 0\n"
+                           "Description: Turn object 0 a quarter turn.")},
+      {200, CompletionBody("1. rotate_self: Rotate Manipulating Object [0] around its local axis [z] by [90] degrees.")},
+      {200, CompletionBody("Nothing useful can be done here.")},
+  });
+  const auto r = RunCli("run " + Quote(dir_ / "synth" / "scene_0000") + " --tasks --no-video -o " + Quote(dir_ / "out") +
+                            " --plain-progress --vlm-base-url " + server.BaseUrl() + " --vlm-model m",
+                        dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(server.received().size(), 7u);
+  EXPECT_THAT(r.err, HasSubstr("tasks: task 00_spin-in-place (Spin in place): planned"));
+  const nlohmann::json tasks = ReadJsonFile(dir_ / "out" / "05_tasks" / "tasks.json");
+  EXPECT_EQ(tasks["planned"], 1);
+  EXPECT_THAT(tasks["objects"][1]["error"].get<std::string>(), HasSubstr("VLM stage 'tasks'"));
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "05_tasks" / "tasks" / "00_spin-in-place" / "trajectory.json"));
+
+  const std::string html = ReadFileBytes(dir_ / "out" / "report.html");
+  EXPECT_EQ(spatialpin::testing::CheckWellFormedHtml(html), "");
+  for (const std::string& ref : spatialpin::testing::ReferencedPaths(html)) EXPECT_TRUE(fs::exists(dir_ / "out" / ref)) << ref;
+  EXPECT_THAT(html, HasSubstr("Proposed tasks"));
+  EXPECT_THAT(html, HasSubstr("Spin in place"));
+  EXPECT_THAT(html, HasSubstr("planned: 1 steps"));
+  EXPECT_THAT(html, HasSubstr("Object 1: no tasks"));
+  EXPECT_THAT(html, HasSubstr("animation.glb"));
+}
+
+}  // namespace
+}  // namespace spatialpin
