@@ -257,10 +257,19 @@ SynthFigures MeasureSynth(int scenes, const fs::path& dir) {
         // Falling from above is fine (a short drop); going through the target is not.
         const bool ok = pen <= kPenetrationTolerance && c.com_over_top && gap >= -0.005 && gap <= 0.05;
         f.stacked += ok;
-        if (!ok)
-          std::fprintf(stderr, "  %s: stack %d onto %d fails: penetration %.1f mm, COM margin %.1f cm, height gap %.1f cm;%s\n",
+        if (!ok) {
+          // The reconstruction's view of the target's top, in the ground truth's frame: an error there beyond
+          // the drop height is not the planner's.
+          double recon_top = -1e9;
+          for (const auto& v : recon.Find(target)->mesh_world.vertices)
+            recon_top = std::max(recon_top, (scene_from_gt.Inverse() * v.cast<double>()).z());
+          const Eigen::Vector3d centre_error = scene_from_gt.Inverse() * recon.Find(target)->Center() - tt.center_world;
+          std::fprintf(stderr,
+                       "  %s: stack %d onto %d fails: penetration %.1f mm, COM margin %.1f cm, height gap %.1f cm "
+                       "(target top reconstructed %.1f cm from the truth, its centre %.1f cm aside);%s\n",
                        g.scene.name.c_str(), mover, target, 1e3 * pen, 100 * c.com_margin_m, 100 * gap,
-                       SegmentNotes(tr).c_str());
+                       100 * (recon_top - target_top), 100 * centre_error.head<2>().norm(), SegmentNotes(tr).c_str());
+        }
       } catch (const Error& e) {
         std::fprintf(stderr, "  %s: stack %d onto %d: %s\n", g.scene.name.c_str(), mover, target, e.what());
       }
