@@ -17,6 +17,7 @@
 #include "spatialpin/plan/motion_plan.h"
 #include "spatialpin/plan/pick_stack.h"
 #include "spatialpin/plan/rrt_problems.h"
+#include "spatialpin/plan/shape_collision.h"
 #include "spatialpin/plan/trajectory.h"
 #include "spatialpin/plan/waypoints.h"
 #include "spatialpin/scene/frame.h"
@@ -225,11 +226,14 @@ SynthFigures MeasureSynth(int scenes, const fs::path& dir) {
         const double miss_rad = AngleBetween(end.rotation, goal.rotation);
         const bool at_goal = miss_m <= 0.01 && miss_rad <= 2 * M_PI / 180;
         f.goal_free_at_goal += !blocked && at_goal;
-        if (!at_goal || pen > kPenetrationTolerance)
-          std::fprintf(stderr, "  %s: ends %.1f cm / %.1f deg from the semantic goal (goal %s in ground truth, %.1f mm), "
-                       "penetration %.1f mm;%s\n",
+        if (!at_goal || pen > kPenetrationTolerance) {
+          // Free in the reconstruction's meshes or not: the planner's conservatism or the reconstruction's error.
+          const bool recon_free = ShapeCollision(recon, mover).PoseFree(goal);
+          std::fprintf(stderr, "  %s: ends %.1f cm / %.1f deg from the semantic goal (goal %s in ground truth, %.1f mm; "
+                       "%s in the reconstruction), penetration %.1f mm;%s\n",
                        task.c_str(), 100 * miss_m, miss_rad * 180 / M_PI, blocked ? "blocked" : "free", 1e3 * goal_pen,
-                       1e3 * pen, SegmentNotes(tr).c_str());
+                       recon_free ? "free" : "blocked", 1e3 * pen, SegmentNotes(tr).c_str());
+        }
       } catch (const Error& e) {
         std::fprintf(stderr, "  %s: %s\n", task.c_str(), e.what());
       }
