@@ -227,10 +227,11 @@ SynthFigures MeasureSynth(int scenes, const fs::path& dir) {
         const bool at_goal = miss_m <= 0.01 && miss_rad <= 2 * M_PI / 180;
         f.goal_free_at_goal += !blocked && at_goal;
         if (!at_goal || pen > kPenetrationTolerance) {
-          // Free in the reconstruction's meshes or not: the planner's conservatism or the reconstruction's error.
+          // Free under the fine model of the reconstruction or not: a goal free there that is missed is the
+          // planner's fault; a blocked one is the reconstruction's error or the fine model's bounding volumes.
           const bool recon_free = ShapeCollision(recon, mover).PoseFree(goal);
           std::fprintf(stderr, "  %s: ends %.1f cm / %.1f deg from the semantic goal (goal %s in ground truth, %.1f mm; "
-                       "%s in the reconstruction), penetration %.1f mm;%s\n",
+                       "%s under the fine model of the reconstruction), penetration %.1f mm;%s\n",
                        task.c_str(), 100 * miss_m, miss_rad * 180 / M_PI, blocked ? "blocked" : "free", 1e3 * goal_pen,
                        recon_free ? "free" : "blocked", 1e3 * pen, SegmentNotes(tr).c_str());
         }
@@ -268,11 +269,14 @@ SynthFigures MeasureSynth(int scenes, const fs::path& dir) {
           for (const auto& v : recon.Find(target)->mesh_world.vertices)
             recon_top = std::max(recon_top, (scene_from_gt.Inverse() * v.cast<double>()).z());
           const Eigen::Vector3d centre_error = scene_from_gt.Inverse() * recon.Find(target)->Center() - tt.center_world;
+          const Eigen::Vector3d mover_error = scene_from_gt.Inverse() * recon.Find(mover)->Center() - mt.center_world;
           std::fprintf(stderr,
                        "  %s: stack %d onto %d fails: penetration %.1f mm, COM margin %.1f cm, height gap %.1f cm "
-                       "(target top reconstructed %.1f cm from the truth, its centre %.1f cm aside);%s\n",
+                       "(target top reconstructed %.1f cm from the truth, its centre %.1f cm aside; the moving "
+                       "object's centre %.1f cm off);%s\n",
                        g.scene.name.c_str(), mover, target, 1e3 * pen, 100 * c.com_margin_m, 100 * gap,
-                       100 * (recon_top - target_top), 100 * centre_error.head<2>().norm(), SegmentNotes(tr).c_str());
+                       100 * (recon_top - target_top), 100 * centre_error.head<2>().norm(), 100 * mover_error.norm(),
+                       SegmentNotes(tr).c_str());
         }
       } catch (const Error& e) {
         std::fprintf(stderr, "  %s: stack %d onto %d: %s\n", g.scene.name.c_str(), mover, target, e.what());
