@@ -9,7 +9,7 @@
 
 #include "spatialpin/cli/commands.h"
 #include "spatialpin/cli/scene_pipeline.h"
-#include "spatialpin/eval/vqa/answer_parse.h"
+#include "spatialpin/reason/answer_parse.h"
 #include "spatialpin/reason/geometric_answerer.h"
 
 namespace spatialpin::cli {
@@ -18,10 +18,10 @@ namespace {
 // A VLM reply with the number read out of it, when it states one.
 nlohmann::json VlmAnswerToJson(const std::string& question, const VlmAnswer& a) {
   nlohmann::json j = {{"question", question}, {"answer", a.answer}, {"answerer", "vlm"}, {"evidence", a.reasoning}};
-  if (auto length = vqa::ParseQuantity(a.answer, vqa::Dimension::kLength, "cm")) {
+  if (auto length = ParseQuantity(a.answer, Dimension::kLength, "cm")) {
     j["value_si"] = length->value_si;
     j["unit_si"] = "m";
-  } else if (auto angle = vqa::ParseQuantity(a.answer, vqa::Dimension::kAngle)) {
+  } else if (auto angle = ParseQuantity(a.answer, Dimension::kAngle)) {
     j["value_si"] = angle->value_si;
     j["unit_si"] = "rad";
     j["value"] = angle->value_si * 180 / std::numbers::pi;

@@ -10,25 +10,9 @@
 #include "spatialpin/cli/output_dir.h"
 #include "spatialpin/cli/scene_pipeline.h"
 #include "spatialpin/eval/vqa/vqa_runner.h"
-#include "spatialpin/reason/change_answers.h"
-#include "spatialpin/reason/geometric_answerer.h"
-#include "spatialpin/reason/scene_compare.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::cli {
-namespace {
-
-// The geometric answerer: template questions from one scene, change
-// questions (IrSD) from the comparison of two.
-std::string AnswerFromGeometry(const vqa::BenchQuestion& q, const std::vector<const Scene*>& scenes) {
-  if (scenes.size() == 2) {
-    const ChangeAnswer a = AnswerChangeQuestion(CompareScenes(*scenes[0], *scenes[1]), q.question);
-    return a.answered ? a.text : std::string(kNotTemplateText);
-  }
-  return AnswerGeometric(*scenes[0], q.question).text;
-}
-
-}  // namespace
 
 void RegisterEvalVqaCommand(CLI::App& eval) {
   struct Args {
@@ -90,8 +74,8 @@ void RegisterEvalVqaCommand(CLI::App& eval) {
       const std::lock_guard lock(c->mutex);
       return c->pipeline->Ask(q.question).answer;
     };
-    const vqa::VqaRun run = vqa::RunVqa(questions, provider,
-                                        use_vlm ? vlm_answerer : vqa::Answerer(AnswerFromGeometry), {.jobs = a->jobs});
+    const vqa::VqaRun run = vqa::RunVqa(
+        questions, provider, use_vlm ? vlm_answerer : vqa::Answerer(vqa::AnswerFromGeometry), {.jobs = a->jobs});
     nlohmann::json config = pipeline.Describe();
     config["bench"] = a->bench;
     config["answerer"] = a->answerer;

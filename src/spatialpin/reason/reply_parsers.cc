@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "spatialpin/reason/reply_text.h"
+#include "spatialpin/reason/answer_parse.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
@@ -403,24 +404,9 @@ VlmAnswer ParseAnswerReply(std::string_view reply) {
 }
 
 std::vector<double> FindLengthsM(std::string_view text) {
-  static const std::regex kLength(
-      R"((-?\d+(?:\.\d+)?)\s*(millimet(?:er|re)s?|mm|centimet(?:er|re)s?|cm|kilomet(?:er|re)s?|km|met(?:er|re)s?|m|inch(?:es)?|in\.|"|feet|foot|ft)(?![A-Za-z]))",
-      kIcase);
-  static const std::vector<std::pair<std::regex, double>> kUnits = {
-      {std::regex("^(mm|millimet)", kIcase), 0.001}, {std::regex("^(cm|centimet)", kIcase), 0.01},
-      {std::regex("^(km|kilomet)", kIcase), 1000.0}, {std::regex("^(m|met)", kIcase), 1.0},
-      {std::regex(R"(^(inch|in\.|"))", kIcase), 0.0254}, {std::regex("^(feet|foot|ft)", kIcase), 0.3048}};
   std::vector<double> lengths;
-  const std::string s(text);
-  for (auto it = std::sregex_iterator(s.begin(), s.end(), kLength); it != std::sregex_iterator(); ++it) {
-    const std::string unit = (*it)[2].str();
-    for (const auto& [re, metres] : kUnits) {
-      if (std::regex_search(unit, re)) {
-        lengths.push_back(std::stod((*it)[1].str()) * metres);
-        break;
-      }
-    }
-  }
+  for (const ParsedQuantity& q : FindQuantities(text, Dimension::kLength, QuantityRanges::kEach))
+    lengths.push_back(q.value_si);
   return lengths;
 }
 

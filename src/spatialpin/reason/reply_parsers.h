@@ -73,9 +73,9 @@ struct VlmAnswer {
 // Throws when the reply is empty or a refusal.
 VlmAnswer ParseAnswerReply(std::string_view reply);
 
-// Every length written with a unit in `text`, in metres, in order: mm, cm, m,
-// km and their spelled-out forms (metre/meter, ...), inch/inches/in./",
-// ft/feet/foot. A bare "in" is not read as inches ("12 in the corner").
+// Every length written with a unit in `text`, in metres, in order (both ends
+// of a range): FindQuantities (answer_parse.h), so the VLM's quoted lengths
+// and the benchmark's answers are read alike.
 std::vector<double> FindLengthsM(std::string_view text);
 
 }  // namespace spatialpin

@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "spatialpin/eval/geometric_vqa/geometric_vqa.h"
+#include "spatialpin/eval/vqa/bench_question.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::batch {
@@ -31,7 +31,7 @@ std::vector<BatchItem> ItemsFromFolder(const fs::path& dir) {
 std::vector<BatchItem> ItemsFromJsonl(const fs::path& file) {
   const fs::path base = fs::absolute(file).parent_path();
   std::vector<BatchItem> items;
-  const std::vector<nlohmann::json> records = ReadQuestionsJsonl(file);
+  const std::vector<nlohmann::json> records = vqa::ReadJsonLines(file);
   for (size_t i = 0; i < records.size(); ++i) {
     const nlohmann::json& r = records[i];
     const auto fail = [&](const std::string& problem) {

@@ -62,7 +62,7 @@ TEST_F(BatchManifest, BadManifestsNameTheFileAndTheEntry) {
   WriteFileAtomic(m, "{\"frame\": \"a\", \"name\": \"../up\"}\n");
   testing::ExpectErrorNaming([&] { ReadBatchManifest(m); }, m, "cannot be an output folder name");
   WriteFileAtomic(m, "not json\n");
-  testing::ExpectErrorNaming([&] { ReadBatchManifest(m); }, m, "line 1: not JSON");
+  testing::ExpectErrorNaming([&] { ReadBatchManifest(m); }, m, ":1: not JSON");
   WriteFileAtomic(m, "\n");
   testing::ExpectErrorNaming([&] { ReadBatchManifest(m); }, m, "no frames");
   testing::ExpectErrorNaming([&] { ReadBatchManifest(dir_ / "missing"); }, dir_ / "missing", "no such manifest");

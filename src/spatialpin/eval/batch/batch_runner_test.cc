@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "spatialpin/eval/batch/batch_test_frames.h"
-#include "spatialpin/eval/geometric_vqa/geometric_vqa.h"
+#include "spatialpin/eval/vqa/bench_question.h"
 #include "spatialpin/image/file_bytes.h"
 #include "spatialpin/reason/geometric_answerer.h"
 #include "spatialpin/scene/scene_json.h"
@@ -26,7 +26,7 @@ class BatchRunner : public spatialpin::testing::TempDirTest {
     testing::WriteSmallSynthFrames(dir_ / "synth", 3);
     auto items = ReadBatchManifest(dir_ / "synth", {"what colour is the sky?"});
     for (BatchItem& item : items) {
-      const auto qs = ReadQuestionsJsonl(item.frame / "questions.jsonl");
+      const auto qs = vqa::ReadJsonLines(item.frame / "questions.jsonl");
       for (size_t k = 0; k < 2 && k < qs.size(); ++k)
         item.questions.insert(item.questions.begin() + k, qs[k]["question"].get<std::string>());
     }

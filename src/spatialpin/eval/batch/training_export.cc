@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-#include "spatialpin/eval/geometric_vqa/geometric_vqa.h"
+#include "spatialpin/eval/vqa/bench_question.h"
 #include "spatialpin/eval/synth/synth_dataset.h"
 #include "spatialpin/image/file_bytes.h"
 #include "spatialpin/models/vlm_image.h"
@@ -32,7 +32,7 @@ void CollectBatchFrame(const fs::path& frame_out, std::vector<QaSample>& out) {
   const std::string context = ReadTextIfAny(frame_out / "context.txt");
   const fs::path answers = frame_out / "answers.jsonl";
   int n = 0;
-  for (const nlohmann::json& a : ReadQuestionsJsonl(answers)) {
+  for (const nlohmann::json& a : vqa::ReadJsonLines(answers)) {
     ++n;
     if (a.contains("error") || a.value("type", "") == "not_template") continue;
     const JsonAt at(a, fmt::format("{} entry {}", answers.string(), n));
@@ -69,7 +69,7 @@ void CollectSynthScene(const fs::path& scene_dir, std::vector<QaSample>& out) {
   const fs::path image = FrameImage(scene_dir, scene_dir.string());
   const fs::path questions = scene_dir / "questions.jsonl";
   int n = 0;
-  for (const nlohmann::json& q : ReadQuestionsJsonl(questions)) {
+  for (const nlohmann::json& q : vqa::ReadJsonLines(questions)) {
     const JsonAt qa(q, fmt::format("{} entry {}", questions.string(), ++n));
     out.push_back({qa["id"].String(), image, qa["question"].String(), TruthInWords(qa["answer"], names), ""});
   }

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "spatialpin/eval/batch/batch_test_frames.h"
-#include "spatialpin/eval/geometric_vqa/geometric_vqa.h"
+#include "spatialpin/eval/vqa/bench_question.h"
 #include "spatialpin/image/file_bytes.h"
 #include "spatialpin/util/expect_error_test.h"
 #include "spatialpin/util/temp_dir_test.h"
@@ -21,7 +21,7 @@ using nlohmann::json;
 
 class TrainingExport : public spatialpin::testing::TempDirTest {
  protected:
-  std::vector<json> ReadJsonl(const fs::path& path) { return ReadQuestionsJsonl(path); }
+  std::vector<json> ReadJsonl(const fs::path& path) { return vqa::ReadJsonLines(path); }
 };
 
 TEST_F(TrainingExport, SynthQuestionsBecomeOpenAiMessagesWithTheTruthInWords) {

@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "spatialpin/eval/batch/batch_test_frames.h"
-#include "spatialpin/eval/geometric_vqa/geometric_vqa.h"
+#include "spatialpin/eval/vqa/bench_question.h"
 #include "spatialpin/image/file_bytes.h"
 #include "spatialpin/plan/motion_plan.h"
 #include "spatialpin/plan/trajectory.h"
@@ -81,7 +81,7 @@ class Server : public spatialpin::testing::TempDirTest {
     frame.amodal_masks.clear();
     return ReconstructScene(frame, batch::testing::FastOptions().reconstruct);
   }
-  std::string FirstQuestion(int i) { return ReadQuestionsJsonl(Frame(i) / "questions.jsonl")[0]["question"]; }
+  std::string FirstQuestion(int i) { return vqa::ReadJsonLines(Frame(i) / "questions.jsonl")[0]["question"]; }
 
   // The response's one error body, checked for its shape.
   static json ErrorOf(const httplib::Result& r, int status) {

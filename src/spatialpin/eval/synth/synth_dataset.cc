@@ -96,7 +96,7 @@ nlohmann::json WriteSceneFolder(const GeneratedScene& g, const fs::path& dir, co
   }
   WriteFrame(frame, dir, 0.001);
   WriteText(dir / "gt.json", GroundTruthJson(scene, g.truth, options, seed).dump(2) + "\n");
-  const auto questions = GenerateQuestions(scene, g.truth, MixSeed(seed, scene.index, kQuestionStream));
+  const auto questions = GenerateQuestions(scene.name, QaObjects(scene, g.truth), MixSeed(seed, scene.index, kQuestionStream));
   std::string lines;
   for (const auto& q : questions) lines += q.dump() + "\n";
   WriteText(dir / "questions.jsonl", lines);

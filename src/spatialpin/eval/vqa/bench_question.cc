@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <functional>
 
 #include <fmt/format.h>
 
@@ -60,9 +61,10 @@ fs::path ResolveFrame(const fs::path& file, const std::string& frame) {
   return fs::exists(up) ? up : here;
 }
 
-void ReadFile(const fs::path& file, std::vector<BenchQuestion>& out) {
+// Calls `fn(record, "file:line")` for every non-blank line.
+void ForEachJsonLine(const fs::path& file, const std::function<void(const nlohmann::json&, const std::string&)>& fn) {
   std::ifstream in(file);
-  if (!in) throw Error(fmt::format("{}: cannot open the benchmark file", file.string()));
+  if (!in) throw Error(fmt::format("{}: cannot open the file", file.string()));
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
@@ -73,6 +75,12 @@ void ReadFile(const fs::path& file, std::vector<BenchQuestion>& out) {
     } catch (const nlohmann::json::parse_error& e) {
       throw Error(fmt::format("{}: not JSON ({})", where, e.what()));
     }
+    fn(j, where);
+  }
+}
+
+void ReadFile(const fs::path& file, std::vector<BenchQuestion>& out) {
+  ForEachJsonLine(file, [&](const nlohmann::json& j, const std::string& where) {
     const JsonAt at(j, where);
     BenchQuestion q;
     q.id = at["id"].String();
@@ -93,10 +101,16 @@ void ReadFile(const fs::path& file, std::vector<BenchQuestion>& out) {
       throw Error(fmt::format("{}: a {} question needs {} answer", where, q.kind,
                               q.Quantitative() ? "a number" : "a non-number"));
     out.push_back(std::move(q));
-  }
+  });
 }
 
 }  // namespace
+
+std::vector<nlohmann::json> ReadJsonLines(const fs::path& path) {
+  std::vector<nlohmann::json> out;
+  ForEachJsonLine(path, [&](const nlohmann::json& j, const std::string&) { out.push_back(j); });
+  return out;
+}
 
 std::vector<BenchQuestion> ReadBenchmark(const fs::path& path) {
   std::vector<BenchQuestion> questions;

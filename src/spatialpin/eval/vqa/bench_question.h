@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "spatialpin/eval/vqa/answer_parse.h"
+#include "spatialpin/reason/answer_parse.h"
 
 namespace spatialpin::vqa {
 
@@ -53,6 +53,11 @@ struct BenchQuestion {
 // read in name order (a `spatialpin synth` dataset). Errors name the file and
 // line and the field that is wrong.
 std::vector<BenchQuestion> ReadBenchmark(const std::filesystem::path& path);
+
+// The records of any JSONL file (blank lines skipped), e.g. questions.jsonl
+// read as raw JSON; throws spatialpin::Error naming "file:line" when a line is
+// not JSON.
+std::vector<nlohmann::json> ReadJsonLines(const std::filesystem::path& path);
 
 // One line of the format (for importers and tests); frames are written as
 // given, relative to the file they go into.

@@ -75,5 +75,17 @@ TEST_F(ReadBenchmark, ErrorsNameFileLineAndField) {
   EXPECT_THAT(ErrorOf([&] { vqa::ReadBenchmark(dir_); }), HasSubstr("questions.jsonl"));
 }
 
+TEST_F(ReadBenchmark, ReadsAnyJsonLinesAndNamesTheBadLine) {
+  const fs::path f = dir_ / "any.jsonl";
+  Write(f, "{\"frame\": \"a\"}\n\n[1, 2]\n");
+  const auto records = vqa::ReadJsonLines(f);
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(records[0]["frame"], "a");
+  EXPECT_EQ(records[1][1], 2);
+  Write(f, "{}\nnot json\n");
+  EXPECT_THAT(ErrorOf([&] { vqa::ReadJsonLines(f); }), AllOf(HasSubstr("any.jsonl:2"), HasSubstr("not JSON")));
+  EXPECT_THAT(ErrorOf([&] { vqa::ReadJsonLines(dir_ / "none.jsonl"); }), HasSubstr("none.jsonl: cannot open"));
+}
+
 }  // namespace
 }  // namespace spatialpin::vqa

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "spatialpin/eval/vqa/answer_parse.h"
+#include "spatialpin/reason/answer_parse.h"
 #include "spatialpin/eval/vqa/bench_question.h"
 #include "spatialpin/eval/vqa/vqa_metrics.h"
 

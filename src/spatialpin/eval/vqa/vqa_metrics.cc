@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 namespace spatialpin::vqa {
 
@@ -85,6 +87,34 @@ std::string MarkdownTable(const VqaSummary& summary, const std::string& title) {
                        pct(g.Fraction(g.band_25)),
                        pct(g.quantitative ? g.mra_sum / g.quantitative : std::nan("")));
   }
+  // The paper's own layout (Tables 1-4): metrics as rows, one column per
+  // category, in its order.
+  std::vector<std::string> categories;
+  for (const char* c : {"IaOR", "IaAD", "IrSD"})
+    if (summary.groups.contains(c)) categories.push_back(c);
+  for (const auto& k : keys)
+    if (k != "all" && k.find('/') == std::string::npos &&
+        std::find(categories.begin(), categories.end(), k) == categories.end())
+      categories.push_back(k);
+  const auto paper_table = [&](const std::string& caption,
+                               const std::vector<std::pair<std::string, std::function<double(const GroupMetrics&)>>>&
+                                   rows) {
+    out += fmt::format("\n{}\n\n|  | {} |\n|---|", caption, fmt::join(categories, " | "));
+    for (size_t i = 0; i < categories.size(); ++i) out += "---:|";
+    out += "\n";
+    for (const auto& [name, value] : rows) {
+      out += "| " + name + " |";
+      for (const auto& c : categories) out += " " + pct(value(summary.groups.at(c))) + " |";
+      out += "\n";
+    }
+  };
+  paper_table("Qualitative (the paper's Tables 1 and 3):",
+              {{"Accuracy %", [](const GroupMetrics& g) { return g.QualitativeAccuracy(); }}});
+  paper_table("Quantitative (the paper's Tables 2 and 4):",
+              {{"Output numbers %", [](const GroupMetrics& g) { return g.Fraction(g.with_number); }},
+               {"In range [50, 200] %", [](const GroupMetrics& g) { return g.Fraction(g.within_2); }},
+               {"In range [75, 133] %", [](const GroupMetrics& g) { return g.Fraction(g.within_1_33); }},
+               {"In range [90, 111] %", [](const GroupMetrics& g) { return g.Fraction(g.within_1_11); }}});
   return out;
 }
 

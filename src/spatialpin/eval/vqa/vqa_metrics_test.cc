@@ -49,6 +49,10 @@ TEST(VqaMetrics, SummaryGroupsAndTable) {
   // "all" before categories before families.
   EXPECT_LT(table.find("| all"), table.find("| IaAD |"));
   EXPECT_LT(table.find("| IaOR |"), table.find("| IaAD/distance"));
+  // Then the paper's layout: metrics as rows, a column per category.
+  EXPECT_NE(table.find("|  | IaOR | IaAD |\n|---|---:|---:|\n| Accuracy % | 66.7 | - |\n"), std::string::npos) << table;
+  EXPECT_NE(table.find("| Output numbers % | - | 100.0 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| In range [90, 111] % | - | 100.0 |"), std::string::npos) << table;
   EXPECT_TRUE(ToJson(s)["IaOR"]["output_number_rate"].is_null());
 }
 

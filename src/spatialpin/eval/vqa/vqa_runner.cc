@@ -5,6 +5,9 @@
 #include <optional>
 
 #include "spatialpin/image/file_bytes.h"
+#include "spatialpin/reason/change_answers.h"
+#include "spatialpin/reason/geometric_answerer.h"
+#include "spatialpin/reason/scene_compare.h"
 #include "spatialpin/scene/json_read.h"
 #include "spatialpin/util/error.h"
 #include "spatialpin/util/parallel.h"
@@ -24,6 +27,14 @@ std::vector<ObjectName> NamesOf(const std::vector<const Scene*>& scenes) {
 }
 
 }  // namespace
+
+std::string AnswerFromGeometry(const BenchQuestion& question, const std::vector<const Scene*>& scenes) {
+  if (scenes.size() == 2) {
+    const ChangeAnswer a = AnswerChangeQuestion(CompareScenes(*scenes[0], *scenes[1]), question.question);
+    return a.answered ? a.text : std::string(kNotTemplateText);
+  }
+  return AnswerGeometric(*scenes[0], question.question).text;
+}
 
 VqaRun RunVqa(const std::vector<BenchQuestion>& questions, const SceneProvider& provider, const Answerer& answerer,
               const VqaRunOptions& options) {

@@ -22,6 +22,11 @@ using SceneProvider = std::function<Scene(const std::filesystem::path& frame)>;
 // the scorer parses. Throws spatialpin::Error when it cannot answer.
 using Answerer = std::function<std::string(const BenchQuestion& question, const std::vector<const Scene*>& scenes)>;
 
+// The paper's "direct 3D information" baseline as an Answerer: template
+// questions from one scene (reason/geometric_answerer.h), change questions
+// (IrSD) from the comparison of two (reason/change_answers.h).
+std::string AnswerFromGeometry(const BenchQuestion& question, const std::vector<const Scene*>& scenes);
+
 struct VqaRunOptions {
   int jobs = 1;                          // scenes reconstructed and questions answered in parallel
   std::string default_length_unit = "cm";  // for replies with a bare number

@@ -1,4 +1,4 @@
-#include "spatialpin/eval/vqa/answer_parse.h"
+#include "spatialpin/reason/answer_parse.h"
 
 #include <algorithm>
 #include <cctype>
@@ -7,7 +7,7 @@
 #include <numbers>
 #include <set>
 
-namespace spatialpin::vqa {
+namespace spatialpin {
 namespace {
 
 // A reply split into numbers, lower-case words and single punctuation marks.
@@ -46,11 +46,15 @@ std::vector<Token> Tokenise(std::string_view reply) {
   while (i < s.size()) {
     const char c = s[i];
     if (std::isspace(static_cast<unsigned char>(c))) { ++i; continue; }
-    const bool starts_number = std::isdigit(static_cast<unsigned char>(c)) ||
+    // A '-' right before a digit is a sign where no word or number ends
+    // just before it ("from -12.5 cm"); in "20-30 cm" it joins a range.
+    const bool sign = c == '-' && i + 1 < s.size() && std::isdigit(static_cast<unsigned char>(s[i + 1])) &&
+                      (i == 0 || !std::isalnum(static_cast<unsigned char>(s[i - 1])));
+    const bool starts_number = sign || std::isdigit(static_cast<unsigned char>(c)) ||
                                (c == '.' && i + 1 < s.size() && std::isdigit(static_cast<unsigned char>(s[i + 1])));
     if (starts_number) {
-      std::string digits;
-      size_t j = i;
+      std::string digits = sign ? "-" : "";
+      size_t j = sign ? i + 1 : i;
       bool seen_point = false;
       while (j < s.size()) {
         const char d = s[j];
@@ -254,7 +258,7 @@ std::optional<double> NumberAt(const std::vector<Token>& t, size_t i, size_t& en
   return WordNumber(t, i, end);
 }
 
-std::vector<Found> FindQuantities(const std::vector<Token>& t) {
+std::vector<Found> FindQuantities(const std::vector<Token>& t, QuantityRanges ranges) {
   std::vector<Found> found;
   size_t i = 0;
   while (i < t.size()) {
@@ -296,9 +300,14 @@ std::vector<Found> FindQuantities(const std::vector<Token>& t) {
         if (unit2 || f.unit) {
           const auto unit = unit2 ? unit2 : f.unit;
           const double first_in_unit = f.unit ? f.value * f.unit->second.si / unit->second.si : f.value;
-          f.value = (first_in_unit + *second) / 2;
           f.unit = unit;
           f.end = unit2 ? u_end : second_end;
+          if (ranges == QuantityRanges::kEach) {
+            found.push_back({first_in_unit, unit, f.begin, f.end});
+            f.value = *second;
+          } else {
+            f.value = (first_in_unit + *second) / 2;
+          }
         }
       }
     }
@@ -318,9 +327,16 @@ std::optional<double> UnitToSi(std::string_view unit, Dimension dimension) {
   return it->second.si;
 }
 
+std::vector<ParsedQuantity> FindQuantities(std::string_view text, Dimension dimension, QuantityRanges ranges) {
+  std::vector<ParsedQuantity> out;
+  for (const Found& f : FindQuantities(Tokenise(text), ranges))
+    if (f.unit && f.unit->second.dimension == dimension) out.push_back({f.value * f.unit->second.si, f.unit->first});
+  return out;
+}
+
 std::optional<ParsedQuantity> ParseQuantity(std::string_view reply, Dimension dimension, std::string_view default_unit) {
   const auto tokens = Tokenise(reply);
-  const auto found = FindQuantities(tokens);
+  const auto found = FindQuantities(tokens, QuantityRanges::kMidpoint);
   for (const Found& f : found) {
     if (f.unit && f.unit->second.dimension == dimension) return ParsedQuantity{f.value * f.unit->second.si, f.unit->first};
   }
@@ -445,4 +461,4 @@ std::optional<std::string> ParseDirection(std::string_view reply) {
   return std::nullopt;
 }
 
-}  // namespace spatialpin::vqa
+}  // namespace spatialpin

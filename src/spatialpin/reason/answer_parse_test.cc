@@ -1,12 +1,16 @@
-#include "spatialpin/eval/vqa/answer_parse.h"
+#include "spatialpin/reason/answer_parse.h"
 
 #include <cmath>
 #include <numbers>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-namespace spatialpin::vqa {
+namespace spatialpin {
 namespace {
+
+using ::testing::DoubleNear;
+using ::testing::ElementsAre;
 
 double Length(std::string_view reply, std::string_view default_unit = "") {
   auto q = ParseQuantity(reply, Dimension::kLength, default_unit);
@@ -115,6 +119,26 @@ TEST(ParseCount, DigitsAndWords) {
   EXPECT_EQ(ParseCount("I am not sure"), std::nullopt);
 }
 
+TEST(FindQuantities, EachQuotedQuantityOrRangeMidpoints) {
+  const auto values = [](std::string_view text, QuantityRanges ranges, Dimension d = Dimension::kLength) {
+    std::vector<double> v;
+    for (const auto& q : FindQuantities(text, d, ranges)) v.push_back(q.value_si);
+    return v;
+  };
+  const std::string_view text = "Depth ranges from 57.50 cm to 1.15 m; the mug is half a meter away, 12 in the corner";
+  EXPECT_THAT(values(text, QuantityRanges::kEach),
+              ElementsAre(DoubleNear(0.575, 1e-12), DoubleNear(1.15, 1e-12), DoubleNear(0.5, 1e-12)));
+  EXPECT_THAT(values(text, QuantityRanges::kMidpoint), ElementsAre(DoubleNear(0.8625, 1e-12), DoubleNear(0.5, 1e-12)));
+  EXPECT_THAT(values("20-30 cm", QuantityRanges::kEach), ElementsAre(DoubleNear(0.2, 1e-12), DoubleNear(0.3, 1e-12)));
+  EXPECT_THAT(values("20-30 cm", QuantityRanges::kMidpoint), ElementsAre(DoubleNear(0.25, 1e-12)));
+  // A sign only where no word or number ends just before the '-'.
+  EXPECT_THAT(values("from -12.5 cm to x, x-5 cm", QuantityRanges::kEach),
+              ElementsAre(DoubleNear(-0.125, 1e-12), DoubleNear(0.05, 1e-12)));
+  EXPECT_THAT(values("tilted 30 degrees, 20 cm away", QuantityRanges::kEach, Dimension::kAngle),
+              ElementsAre(DoubleNear(std::numbers::pi / 6, 1e-12)));
+  EXPECT_TRUE(values("3 objects, 5 minutes, 7 mice", QuantityRanges::kEach).empty());
+}
+
 TEST(ParseDirection, Synonyms) {
   EXPECT_EQ(ParseDirection("It moved to the left."), "left");
   EXPECT_EQ(ParseDirection("in front of the box"), "front");
@@ -123,4 +147,4 @@ TEST(ParseDirection, Synonyms) {
 }
 
 }  // namespace
-}  // namespace spatialpin::vqa
+}  // namespace spatialpin

@@ -5,10 +5,12 @@
 #include <string_view>
 #include <vector>
 
-namespace spatialpin::vqa {
+namespace spatialpin {
 
-// Deterministic parsing of free-form answers (no judge model), so that the
-// same reply always scores the same.
+// Deterministic parsing of free-form answers and replies (no judge model),
+// so that the same reply always scores the same: the benchmark scorer
+// (eval/vqa), `ask`, and the VLM reply parsers (reply_parsers.h) read numbers
+// through these.
 
 enum class Dimension { kLength, kAngle };
 
@@ -27,6 +29,14 @@ struct ParsedQuantity {
 // reply holds no such quantity — the paper's "no number" case.
 std::optional<ParsedQuantity> ParseQuantity(std::string_view reply, Dimension dimension,
                                             std::string_view default_unit = "");
+
+// Every quantity of `dimension` written with its unit, in order, as
+// ParseQuantity reads them (numbers in words, 5'3", a sign: "-12.5 cm"); a
+// range gives its midpoint (kMidpoint, for answers) or both ends in the
+// range's unit (kEach, for quoting: "from 57.5 cm to 1.15 m" is two lengths).
+// A bare "in" is not inches when a determiner or noun follows ("12 in the corner").
+enum class QuantityRanges { kMidpoint, kEach };
+std::vector<ParsedQuantity> FindQuantities(std::string_view text, Dimension dimension, QuantityRanges ranges);
 
 // Metres (or radians) per one `unit` ("cm", "inch", "ft", "deg", ...); nullopt
 // when the unit is unknown or of the other dimension.
@@ -60,4 +70,4 @@ std::optional<int> ParseCount(std::string_view reply);
 // "below" (synonyms mapped: "in front", "closer", "farther", "on top", "under").
 std::optional<std::string> ParseDirection(std::string_view reply);
 
-}  // namespace spatialpin::vqa
+}  // namespace spatialpin
