@@ -214,6 +214,14 @@ class MentionFinder {
       }
       found.push_back({candidates[0].object->id, p - longest, p + 1});
     }
+    // In "the dresser mirror" the word "dresser" also heads the dresser's
+    // name; the longer mention around it is the one meant.
+    const std::vector<Mention> all = found;
+    std::erase_if(found, [&](const Mention& m) {
+      return std::any_of(all.begin(), all.end(), [&](const Mention& o) {
+        return o.begin <= m.begin && m.end <= o.end && o.end - o.begin > m.end - m.begin;
+      });
+    });
     mentions_.insert(mentions_.end(), found.begin(), found.end());
   }
 

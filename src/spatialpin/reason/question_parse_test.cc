@@ -128,6 +128,12 @@ TEST(QuestionParse, MentionsPreferTheLongestAndTheWholeName) {
   scene.objects[0].description = "a red box standing upright";
   scene.objects[1].description = "a blue box lying flat";
   EXPECT_THAT(FindObjectMentions("Is the standing box left of the flat box?", scene), ElementsAre(0, 1));
+  // A name inside a longer name ("dresser" in "dresser mirror") is not a mention of its own.
+  scene.objects[0].name = "dresser";
+  scene.objects[1].name = "dresser mirror";
+  EXPECT_THAT(FindObjectMentions("Is the dresser mirror left of the dresser?", scene), ElementsAre(1, 0));
+  EXPECT_THAT(FindObjectMentions("Is the dresser taller than the dresser mirror?", scene), ElementsAre(0, 1));
+  EXPECT_THAT(FindObjectMentions("How far is the dresser mirror from object 3?", scene), ElementsAre(1, 3));
 }
 
 TEST(QuestionParse, UnknownAndAmbiguousObjectsAreErrorsListingTheScene) {
