@@ -1,23 +1,23 @@
 // `spatialpin batch`: many frames, resumable, sharded.
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
-
 #include "spatialpin/cli/commands.h"
 #include "spatialpin/cli/output_dir.h"
+#include "spatialpin/cli/scene_pipeline.h"
 #include "spatialpin/eval/batch/batch_manifest.h"
 #include "spatialpin/eval/batch/batch_runner.h"
 #include "spatialpin/eval/batch/token_bucket.h"
-#include "spatialpin/models/models_config.h"
-#include "spatialpin/scene/reconstructors.h"
 #include "spatialpin/util/error.h"
 #include "spatialpin/util/parallel.h"
 
@@ -31,9 +31,9 @@ namespace fs = std::filesystem;
 void MarkBatchOutput(const fs::path& out, const fs::path& manifest) {
   const fs::path marker = out / "batch.json";
   if (fs::exists(marker)) return;
-  std::ofstream(marker) << nlohmann::json({{"schema", "spatialpin-batch/1"}, {"manifest", fs::absolute(manifest).string()}})
-                               .dump(1)
-                        << "\n";
+  std::ofstream(marker)
+      << nlohmann::json({{"schema", "spatialpin-batch/1"}, {"manifest", fs::absolute(manifest).string()}}).dump(1)
+      << "\n";
 }
 
 std::string Describe(const batch::FrameResult& r) {
@@ -46,16 +46,17 @@ std::string Describe(const batch::FrameResult& r) {
 
 void RegisterBatchCommand(CLI::App& app) {
   struct Args {
-    std::string manifest, out, shard = "0/1", config;
-    int jobs = 1, threads = -1, icosphere_level = TemplatePoseOptions{}.icosphere_level;
+    std::string manifest, out, shard = "0/1";
+    int jobs = 1;
     double vlm_rps = 0;
-    uint64_t seed = 0;
     std::vector<std::string> questions;
     bool force = false;
+    SceneFlags scene;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "batch", "Reconstruct and answer many frames (JSONL manifest or a folder of frame folders); resumable, shardable");
+      "batch",
+      "Reconstruct and answer many frames (JSONL manifest or a folder of frame folders); resumable, shardable");
   cmd->add_option("manifest", a->manifest,
                   "JSONL, one {\"frame\": path, \"questions\": [...]} per line (paths relative to it), "
                   "or a folder of frame folders")
@@ -64,34 +65,36 @@ void RegisterBatchCommand(CLI::App& app) {
   cmd->add_option("-q,--question", a->questions, "A question asked of every frame; repeat for several")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  cmd->add_option("--jobs", a->jobs, "Frames reconstructed at once")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("-j,--jobs", a->jobs, "Frames reconstructed at once")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--shard", a->shard,
                   "i/N: only the frames whose index in name order is i mod N (e.g. $SLURM_ARRAY_TASK_ID/N)")
       ->capture_default_str();
-  cmd->add_option("--vlm-rps", a->vlm_rps,
-                  "Most VLM requests per second over all jobs (VLM stages; the geometric answers send none)");
-  cmd->add_option("--threads", a->threads, "Threads for template matching per frame (default: cores / jobs)");
-  cmd->add_option("--icosphere-level", a->icosphere_level, "Template views (as `spatialpin scene`): level 3 = 642")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 4));
-  cmd->add_option("--seed", a->seed, "Seed for RANSAC and the OBB search");
-  cmd->add_option("--config", a->config, "Models config file (as `spatialpin scene --config`)");
+  cmd->add_option("--vlm-rps", a->vlm_rps, "With --vlm: most VLM requests per second over all jobs (0: no limit)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--force", a->force, "Write into a non-empty folder that is no batch output");
-  cmd->callback([a] {
+  AddSceneFlags(cmd, &a->scene);
+  cmd->get_option("--threads")->description("Threads for template matching per frame (default: cores / jobs)");
+  cmd->callback([a, cmd] {
     const batch::Shard shard = batch::ParseShard(a->shard);
-    if (a->vlm_rps != 0) batch::TokenBucket(a->vlm_rps);  // validates; the limit binds once a VLM stage runs
+    if (a->vlm_rps > 0 && !a->scene.vlm) throw Error("--vlm-rps limits the VLM's requests: give it with --vlm");
     const auto items = batch::SelectShard(batch::ReadBatchManifest(a->manifest, a->questions), shard);
+    if (cmd->count("--threads") == 0) a->scene.opt.templates.threads = std::max(1, DefaultThreads() / a->jobs);
+    ScenePipeline pipeline(a->scene, *cmd);  // bad backend names fail before anything is written
+    std::unique_ptr<batch::TokenBucket> bucket;
+    if (a->vlm_rps > 0) {
+      bucket = std::make_unique<batch::TokenBucket>(a->vlm_rps);
+      pipeline.LimitVlmRate(*bucket);
+    }
 
     batch::BatchOptions options;
     options.jobs = a->jobs;
-    const ModelsConfig models = a->config.empty() ? ModelsConfig{} : ModelsConfig::Load(a->config);
-    options.perception = PerceptionFromConfig(models);
-    options.reconstruct.seed = a->seed;
-    options.reconstruct.templates.icosphere_level = a->icosphere_level;
-    options.reconstruct.templates.threads = a->threads >= 0 ? a->threads : std::max(1, DefaultThreads() / a->jobs);
-    const auto reconstructor =
-        MakeReconstructor(models.reconstructor.spec, options.reconstruct.lift, models.reconstructor.options.kserve);
-    options.reconstruct.reconstructor = reconstructor.get();
+    options.build_scene = [&pipeline](const fs::path& frame_dir, const fs::path& dir) {
+      SceneResult result = pipeline.Reconstruct(frame_dir);
+      WriteSceneResult(result, dir);
+      return std::move(result.scene);
+    };
     if (shard.count > 1) options.summary_name = fmt::format("summary.shard-{}-of-{}.jsonl", shard.index, shard.count);
     options.on_frame = [](const batch::FrameResult& r, int done, int total) {
       std::fprintf(stderr, "[%d/%d] %s %s\n", done, total, r.name.c_str(), Describe(r).c_str());
@@ -99,11 +102,15 @@ void RegisterBatchCommand(CLI::App& app) {
 
     PrepareOutputDir(a->out, "batch.json", a->force, a->manifest);
     MarkBatchOutput(a->out, a->manifest);
+    const auto start = std::chrono::steady_clock::now();
     const batch::BatchReport report = batch::RunBatch(items, a->out, options);
+    const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60;
     const int failed = report.Failed();
-    std::printf("batch: %zu frames (shard %d/%d): %zu ok (%d finished earlier), %d failed; summary %s\n",
-                report.frames.size(), shard.index, shard.count, report.frames.size() - failed, report.Resumed(), failed,
-                (fs::path(a->out) / options.summary_name).c_str());
+    const int built = static_cast<int>(report.frames.size()) - report.Resumed();
+    std::printf(
+        "batch: %zu frames (shard %d/%d): %zu ok (%d finished earlier), %d failed; %.1f frames/min; summary %s\n",
+        report.frames.size(), shard.index, shard.count, report.frames.size() - failed, report.Resumed(), failed,
+        minutes > 0 ? built / minutes : 0.0, (fs::path(a->out) / options.summary_name).c_str());
     std::printf("%s", batch::FailureTable(report).c_str());
     std::fflush(stdout);
     if (failed > 0)

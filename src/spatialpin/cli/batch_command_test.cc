@@ -1,26 +1,30 @@
 // `spatialpin batch` and `spatialpin export` as a user runs them, including a
 // run killed with SIGKILL midway and resumed.
 
-#include <chrono>
-#include <filesystem>
-#include <map>
-#include <sstream>
-#include <thread>
-
 #include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
 
 #include "spatialpin/cli/cli_run_test.h"
+#include "spatialpin/models/fake_openai_server_test.h"  // last: httplib
 #include "spatialpin/util/temp_dir_test.h"
 
 namespace spatialpin::testing {
 namespace {
 
 namespace fs = std::filesystem;
-using ::testing::HasSubstr;
 using nlohmann::json;
+using spatialpin::testing::CompletionBody;
+using spatialpin::testing::FakeOpenAiServer;
+using spatialpin::testing::ScriptedReply;
+using ::testing::HasSubstr;
 
 std::vector<json> JsonLines(const fs::path& path) {
   std::vector<json> out;
@@ -137,6 +141,57 @@ TEST_F(BatchCli, ShardsSplitTheDatasetAndABadFrameFailsAlone) {
   EXPECT_THAT(foreign.err, HasSubstr("holds no batch.json"));
 }
 
+TEST_F(BatchCli, TheVlmStagesRunPerFrameUnderTheRateLimitAndReplayOffline) {
+  const fs::path manifest = MakeDataset(3);
+  // One reply every stage parses (objects, a shot angle, a context paragraph),
+  // so the two jobs may take them in any order.
+  const std::string reply =
+      "Object 0: name=first thing; color=red; texture=matte; location=left\n"
+      "Object 1: name=second thing; color=blue; texture=glossy; location=right\n"
+      "Conclusion: horizontal";
+  constexpr double kRps = 3;
+  const std::string vlm = fmt::format("--vlm --vlm-model test-model --vlm-rps {} -j 2 {}", kRps, kFast);
+  std::vector<FakeOpenAiServer::Received> received;
+  {
+    // Shard 0/2 is scene_0000 and scene_0002.
+    FakeOpenAiServer server(std::vector<ScriptedReply>(6, {200, CompletionBody(reply)}));
+    const CliResult r =
+        RunCli(fmt::format("batch {} -o {} --shard 0/2 {} --vlm-base-url {} --vlm-record {}", Quote(manifest),
+                           Quote(dir_ / "live"), vlm, server.BaseUrl(), Quote(dir_ / "cassette")),
+               dir_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    received = server.received();
+  }
+  // Objects, canonicalization and context for each frame, each with its image.
+  ASSERT_EQ(received.size(), 6u);
+  for (const auto& q : received) EXPECT_THAT(q.body["messages"].dump(), HasSubstr("data:image/png;base64,"));
+  // A token every 1/rps s after the first: the sixth request cannot come
+  // sooner than 5/rps after the first one's token (less the first's trip).
+  const double span = std::chrono::duration<double>(received.back().at - received.front().at).count();
+  EXPECT_GE(span, 4 / kRps) << "6 requests at most " << kRps << " per second";
+
+  // Offline, the whole dataset: the recorded frames replay their context;
+  // scene_0001 was never recorded and fails alone, saying so.
+  const CliResult replay = RunCli(fmt::format("batch {} -o {} {} --vlm-replay {}", Quote(manifest),
+                                              Quote(dir_ / "replay"), vlm, Quote(dir_ / "cassette")),
+                                  dir_);
+  EXPECT_EQ(replay.code, 1);
+  EXPECT_THAT(replay.out, HasSubstr("failed frames (1 of 3)"));
+  EXPECT_THAT(replay.out, HasSubstr("scene_0001"));
+  EXPECT_THAT(replay.out, HasSubstr("--vlm-record"));
+  for (const char* name : {"scene_0000", "scene_0002"}) {
+    EXPECT_EQ(ReadFileBytes(dir_ / "replay" / name / "vlm_context.txt"), reply + "\n") << name;
+    EXPECT_TRUE(fs::exists(dir_ / "replay" / name / "vlm_transcript.json")) << name;
+    EXPECT_EQ(ReadFileBytes(dir_ / "replay" / name / "scene.json"), ReadFileBytes(dir_ / "live" / name / "scene.json"))
+        << name;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "replay" / "scene_0001"));
+
+  const CliResult no_vlm = RunCli(fmt::format("batch {} -o {} --vlm-rps 2", Quote(manifest), Quote(dir_ / "x")), dir_);
+  EXPECT_EQ(no_vlm.code, 1);
+  EXPECT_THAT(no_vlm.err, HasSubstr("--vlm-rps"));
+}
+
 TEST_F(BatchCli, ExportWritesTrainingRecords) {
   MakeDataset(2);
   const fs::path file = dir_ / "train.jsonl";
@@ -151,7 +206,8 @@ TEST_F(BatchCli, ExportWritesTrainingRecords) {
   const CliResult again = RunCli(fmt::format("export {} -o {}", Quote(dir_ / "synth"), Quote(file)), dir_);
   EXPECT_EQ(again.code, 1);
   EXPECT_THAT(again.err, HasSubstr("exists"));
-  const CliResult bad = RunCli(fmt::format("export {} --format alpaca -o {}", Quote(dir_ / "synth"), Quote(dir_ / "x.jsonl")), dir_);
+  const CliResult bad =
+      RunCli(fmt::format("export {} --format alpaca -o {}", Quote(dir_ / "synth"), Quote(dir_ / "x.jsonl")), dir_);
   EXPECT_EQ(bad.code, 1);
   EXPECT_THAT(bad.err, HasSubstr("openai or llava"));
 }

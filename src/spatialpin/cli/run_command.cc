@@ -120,8 +120,9 @@ void RegisterRunCommand(CLI::App& app) {
     if (!a->scene.config.empty()) scene_inputs.push_back(fs::absolute(a->scene.config));
     stages.push_back({kScene, "scene", scene_inputs, SceneParameters(a->scene, pipeline),
                       BackendText(pipeline.Describe()), [&pipeline, frame_dir](const StageContext& ctx) {
-                        if (ctx.progress) ctx.progress->Detail("perception and reconstruction");
-                        SceneResult result = pipeline.Reconstruct(frame_dir);
+                        SceneResult result = pipeline.Reconstruct(frame_dir, [&ctx](const std::string& what) {
+                          if (ctx.progress) ctx.progress->Detail(what);
+                        });
                         WriteSceneResult(result, ctx.dir);
                         return FilesUnder(ctx.dir);
                       }});

@@ -3,11 +3,14 @@
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -88,6 +91,17 @@ TEST_F(RunCommand, WritesEveryStageAndAWellFormedSelfContainedReport) {
   // Progress goes to stderr as plain lines when it is not a terminal.
   EXPECT_THAT(first_.err, HasSubstr("[2/6] scene: started"));
   EXPECT_THAT(first_.err, HasSubstr("[4/6] answers: question 2/2"));
+  // The scene stage reports its steps and each object as it starts, with an
+  // estimate of the rest from the second object on.
+  std::vector<std::string> scene_lines;
+  std::istringstream err(first_.err);
+  for (std::string line; std::getline(err, line);)
+    if (line.starts_with("[2/6] scene: ")) scene_lines.push_back(line.substr(13));
+  EXPECT_THAT(scene_lines, ::testing::Contains("perception"));
+  EXPECT_THAT(scene_lines, ::testing::Contains(::testing::AllOf(::testing::StartsWith("object 1/3: "),
+                                                                ::testing::EndsWith(")"))));
+  EXPECT_THAT(scene_lines, ::testing::Contains(::testing::AllOf(::testing::StartsWith("object 3/3: "),
+                                                                ::testing::HasSubstr(" s left"))));
   EXPECT_EQ(first_.err.find('\r'), std::string::npos);
 
   const std::string html = ReadFileBytes(Out() / "report.html");
@@ -183,6 +197,8 @@ TEST_F(RunCommand, TheReportRendersInHeadlessChromium) {
   ASSERT_FALSE(shot.empty());
   cv::Scalar mean, stddev;
   cv::meanStdDev(shot, mean, stddev);
+  std::printf("[ screenshot ] %dx%d, per-channel stddev %.1f %.1f %.1f\n", shot.cols, shot.rows, stddev[0], stddev[1],
+              stddev[2]);
   EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 10.0);  // text, images and maps, not a blank page
 }
 

@@ -2,7 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <chrono>
+
 #include "spatialpin/cli/vlm_options.h"
+#include "spatialpin/eval/batch/rate_limited_vlm.h"
 #include "spatialpin/geometry/world_frame.h"
 #include "spatialpin/image/file_bytes.h"
 #include "spatialpin/reason/geometric_answerer.h"
@@ -15,9 +19,49 @@
 namespace spatialpin::cli {
 namespace fs = std::filesystem;
 
+namespace {
+
+// The pipeline's reconstructor, telling the progress hook which object it
+// starts (the pose search and placement that follow count toward it) and,
+// from the second on, the time the rest will take at the pace so far. One
+// per frame: objects are reconstructed one after another.
+class ReportingReconstructor : public Reconstructor {
+ public:
+  ReportingReconstructor(const Reconstructor& inner, const Frame& frame, const SceneProgress& progress)
+      : inner_(inner), frame_(frame), progress_(progress) {}
+  std::string Name() const override { return inner_.Name(); }
+  Reconstruction Reconstruct(const ReconstructionInput& input) const override {
+    const auto& objects = frame_.objects;
+    const auto it =
+        std::find_if(objects.begin(), objects.end(), [&](const FrameObject& o) { return o.id == input.object_id; });
+    const std::string name = it != objects.end() && !it->name.empty() ? it->name : "object";
+    const auto now = std::chrono::steady_clock::now();
+    if (started_ == 0) first_ = now;
+    std::string left;
+    if (started_ > 0) {
+      const double per_object = std::chrono::duration<double>(now - first_).count() / started_;
+      left = fmt::format(", about {:.1f} s left", per_object * (objects.size() - started_));
+    }
+    ++started_;
+    progress_(fmt::format("object {}/{}: {} (id {}){}", it - objects.begin() + 1, objects.size(), name, input.object_id,
+                          left));
+    return inner_.Reconstruct(input);
+  }
+
+ private:
+  const Reconstructor& inner_;
+  const Frame& frame_;
+  const SceneProgress& progress_;
+  mutable int started_ = 0;
+  mutable std::chrono::steady_clock::time_point first_;
+};
+
+}  // namespace
+
 void AddSceneFlags(CLI::App* cmd, SceneFlags* f, bool with_vlm) {
-  cmd->add_option("--shot-angle", f->shot_angle, "World frame from the shot angle: horizontal|top-down|bottom-up "
-                                                 "(default: the VLM's conclusion with --vlm, else the support plane)");
+  cmd->add_option("--shot-angle", f->shot_angle,
+                  "World frame from the shot angle: horizontal|top-down|bottom-up "
+                  "(default: the VLM's conclusion with --vlm, else the support plane)");
   cmd->add_flag("--depth-lift", f->depth_lift, "Reconstruct every object from its depth even when a mesh is given");
   cmd->add_option("--icosphere-level", f->opt.templates.icosphere_level, "Template views: level 3 = 642 views")
       ->check(CLI::Range(0, 4));
@@ -29,9 +73,11 @@ void AddSceneFlags(CLI::App* cmd, SceneFlags* f, bool with_vlm) {
   cmd->add_option("--config", f->config,
                   "Models config file (JSON: depth, intrinsics, segmenter, detector, inpainter, reconstructor; "
                   "flags override it)");
-  cmd->add_option("--depth", f->depth, "Depth backend: sensor (depth.png) | onnx:MODEL.onnx|CARD.json | kserve:URL#MODEL");
-  cmd->add_option("--intrinsics", f->intrinsics,
-                  "Camera backend: given (camera.json) | fov:DEG | exif | onnx:MODEL.onnx|CARD.json | kserve:URL#MODEL");
+  cmd->add_option("--depth", f->depth,
+                  "Depth backend: sensor (depth.png) | onnx:MODEL.onnx|CARD.json | kserve:URL#MODEL");
+  cmd->add_option(
+      "--intrinsics", f->intrinsics,
+      "Camera backend: given (camera.json) | fov:DEG | exif | onnx:MODEL.onnx|CARD.json | kserve:URL#MODEL");
   cmd->add_option("--model-card", f->model_card, "JSON model card for the --depth / --intrinsics model");
   cmd->add_option("--segmenter", f->segmenter,
                   "Masks: files (masks/) | box-depth | grabcut | onnx:MODEL.onnx|CARD.json | kserve:URL#MODEL "
@@ -39,8 +85,9 @@ void AddSceneFlags(CLI::App* cmd, SceneFlags* f, bool with_vlm) {
   cmd->add_option("--detector", f->detector,
                   "Text prompts: kserve:URL#MODEL detecting each object's description as the segmenter's box");
   cmd->add_flag("--one-step", f->one_step, "With a segmenter: skip the two-step occlusion-free segmentation");
-  cmd->add_option("--inpainter", f->inpainter,
-                  "Inpainting for the two-step segmentation: telea | ns | onnx:MODEL.onnx|CARD.json | kserve:URL#MODEL");
+  cmd->add_option(
+      "--inpainter", f->inpainter,
+      "Inpainting for the two-step segmentation: telea | ns | onnx:MODEL.onnx|CARD.json | kserve:URL#MODEL");
   cmd->add_option("--reconstructor", f->reconstructor,
                   "Object meshes: auto (meshes/ when given, else depth-lift) | file | depth-lift | http:URL "
                   "(image-to-3D service)");
@@ -96,21 +143,37 @@ ScenePipeline::ScenePipeline(const SceneFlags& f, const CLI::App& cmd) : opt_(f.
 
   if (f.vlm) {
     vlm_ = MakeVlm(f.vlm_options);
+    active_vlm_ = vlm_.get();
     vlm_pipeline_options_.ablation = ablation_;
   }
 }
 
-std::shared_ptr<VlmPipeline> ScenePipeline::StartConversation(const cv::Mat& bgr) const {
-  return vlm_ ? std::make_shared<VlmPipeline>(*vlm_, bgr, vlm_pipeline_options_) : nullptr;
+void ScenePipeline::LimitVlmRate(batch::TokenBucket& bucket) {
+  if (!vlm_) return;
+  rate_limited_vlm_ = std::make_unique<batch::RateLimitedVlm>(*vlm_, bucket);
+  active_vlm_ = rate_limited_vlm_.get();
 }
 
-SceneResult ScenePipeline::Reconstruct(const fs::path& frame_dir) const {
+std::shared_ptr<VlmPipeline> ScenePipeline::StartConversation(const cv::Mat& bgr) const {
+  return active_vlm_ ? std::make_shared<VlmPipeline>(*active_vlm_, bgr, vlm_pipeline_options_) : nullptr;
+}
+
+SceneResult ScenePipeline::Reconstruct(const fs::path& frame_dir) const { return Reconstruct(frame_dir, nullptr); }
+
+SceneResult ScenePipeline::Reconstruct(const fs::path& frame_dir, const SceneProgress& progress) const {
+  const SceneProgress step = [&](const std::string& what) {
+    if (progress) progress(what);
+  };
   SceneResult r;
   r.frame = LoadFrame(frame_dir);
   Frame& frame = *r.frame;
   const AblationSwitches sw = SwitchesFor(ablation_);
   r.conversation = StartConversation(frame.rgb);
-  if (r.conversation) AttachVlmDescriptions(frame.objects, r.conversation->UnderstandObjects(frame.objects), sw);
+  if (r.conversation) {
+    step("VLM objects");
+    AttachVlmDescriptions(frame.objects, r.conversation->UnderstandObjects(frame.objects), sw);
+  }
+  step("perception");
   r.steps = ApplyPerception(frame, perception_);
 
   ReconstructOptions opt = opt_;
@@ -125,17 +188,25 @@ SceneResult ScenePipeline::Reconstruct(const fs::path& frame_dir) const {
     CoarseSceneOptions level = opt.coarse;
     level.shot_angle = ShotAngle::kHorizontal;
     const CoarseScene cs = EstimateCoarseScene(frame.depth_m, *frame.camera, objects_mask, level, opt.seed);
+    step("VLM canonicalization");
     const ShotAngle angle = r.conversation->Canonicalize(cs.scene_min_m, cs.scene_max_m);
     if (!explicit_shot_angle_) opt.coarse.shot_angle = angle;
   }
+  step(fmt::format("scene size and support plane ({} objects)", frame.objects.size()));
+  const ReportingReconstructor reporting(*reconstructor_, frame, step);
+  opt.reconstructor = &reporting;
   r.scene = ReconstructScene(frame, opt);
-  if (r.conversation) r.conversation->UnderstandContext(r.scene);
+  if (r.conversation) {
+    step("VLM context");
+    r.conversation->UnderstandContext(r.scene);
+  }
   return r;
 }
 
 SceneResult ScenePipeline::LoadOrReconstruct(const fs::path& path) const {
   if (!fs::is_directory(path))
-    throw Error(fmt::format("{}: not a folder (expected a frame folder or a `spatialpin scene` output)", path.string()));
+    throw Error(
+        fmt::format("{}: not a folder (expected a frame folder or a `spatialpin scene` output)", path.string()));
   if (!fs::exists(path / "scene.json")) return Reconstruct(path);
   SceneResult r;
   r.scene = ReadSceneFolder(path);
@@ -157,10 +228,14 @@ SceneResult ScenePipeline::LoadOrReconstruct(const fs::path& path) const {
 }
 
 nlohmann::json ScenePipeline::Describe() const {
-  return {{"depth", models_.depth.spec},         {"intrinsics", models_.intrinsics.spec},
-          {"segmenter", models_.segmenter.spec}, {"detector", models_.detector.spec},
-          {"inpainter", models_.inpainter.spec}, {"reconstructor", models_.reconstructor.spec},
-          {"ablation", ToString(ablation_)},     {"vlm", vlm_ ? vlm_->Name() : std::string("none")},
+  return {{"depth", models_.depth.spec},
+          {"intrinsics", models_.intrinsics.spec},
+          {"segmenter", models_.segmenter.spec},
+          {"detector", models_.detector.spec},
+          {"inpainter", models_.inpainter.spec},
+          {"reconstructor", models_.reconstructor.spec},
+          {"ablation", ToString(ablation_)},
+          {"vlm", vlm_ ? vlm_->Name() : std::string("none")},
           {"seed", opt_.seed}};
 }
 

@@ -1,12 +1,13 @@
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 
-#include <CLI/CLI.hpp>
-
+#include "spatialpin/eval/batch/token_bucket.h"
 #include "spatialpin/models/models_config.h"
 #include "spatialpin/models/two_step_segmentation.h"
 #include "spatialpin/models/vlm.h"
@@ -40,12 +41,16 @@ void AddSceneFlags(CLI::App* cmd, SceneFlags* flags, bool with_vlm = true);
 
 // One frame through the pipeline.
 struct SceneResult {
-  std::optional<Frame> frame;          // after perception; nullopt for a scene folder whose frame is gone
+  std::optional<Frame> frame;  // after perception; nullopt for a scene folder whose frame is gone
   Scene scene;
   std::optional<TwoStepResult> steps;  // the two-step segmentation, when a segmenter ran
   // The VLM conversation after the context stage, when --vlm: ask it with Ask().
   std::shared_ptr<VlmPipeline> conversation;
 };
+
+// What the pipeline is working on, for progress lines: "perception",
+// "VLM objects", "object 2/4: mug (id 3)", "VLM context", ...
+using SceneProgress = std::function<void(const std::string& what)>;
 
 // Resolves the flags once (config file, then the flags given on `cmd`;
 // backends built here, so a bad backend name fails before anything runs),
@@ -59,13 +64,21 @@ class ScenePipeline {
   // world frame unless --shot-angle is given), the ablation's substitutions,
   // reconstruction, and the VLM's context stage.
   SceneResult Reconstruct(const std::filesystem::path& frame_dir) const;
+  // The same, telling `progress` (may be null) each step and each object as
+  // its reconstruction starts; called from the reconstructing thread.
+  SceneResult Reconstruct(const std::filesystem::path& frame_dir, const SceneProgress& progress) const;
 
   // A `spatialpin scene` output folder (scene.json) read as it is — with the
   // VLM's context stage run on it when --vlm — or else a frame folder
   // reconstructed.
   SceneResult LoadOrReconstruct(const std::filesystem::path& path) const;
 
-  const Vlm* vlm() const { return vlm_.get(); }
+  // From now on every VLM request first takes a token from `bucket` (shared
+  // by every thread reconstructing through this pipeline; it must outlive
+  // the pipeline). No effect without --vlm.
+  void LimitVlmRate(batch::TokenBucket& bucket);
+
+  const Vlm* vlm() const { return active_vlm_; }
   Ablation ablation() const { return ablation_; }
   nlohmann::json Describe() const;  // the effective configuration (no secrets)
 
@@ -79,6 +92,8 @@ class ScenePipeline {
   std::unique_ptr<Reconstructor> reconstructor_;
   Ablation ablation_ = Ablation::kNone;
   std::unique_ptr<Vlm> vlm_;
+  std::unique_ptr<Vlm> rate_limited_vlm_;  // vlm_ behind the bucket, after LimitVlmRate
+  const Vlm* active_vlm_ = nullptr;        // the one conversations use
   VlmPipelineOptions vlm_pipeline_options_;
 };
 

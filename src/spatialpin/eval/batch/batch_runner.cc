@@ -1,15 +1,14 @@
 #include "spatialpin/eval/batch/batch_runner.h"
 
+#include <fmt/format.h>
+
 #include <atomic>
 #include <chrono>
 #include <mutex>
 #include <thread>
 
-#include <fmt/format.h>
-
 #include "spatialpin/image/file_bytes.h"
 #include "spatialpin/reason/geometric_answerer.h"
-#include "spatialpin/reason/scene_outputs.h"
 #include "spatialpin/scene/json_read.h"
 #include "spatialpin/util/error.h"
 
@@ -22,16 +21,8 @@ constexpr const char* kResultFile = "result.json";
 
 // Reconstructs, answers and writes one frame into `dir` (a fresh folder).
 void BuildFrame(const BatchItem& item, const fs::path& dir, const BatchOptions& options, FrameResult& r) {
-  Frame frame = LoadFrame(item.frame);
-  const auto steps = ApplyPerception(frame, options.perception);
-  ReconstructOptions reconstruct = options.reconstruct;
   fs::create_directories(dir);
-  if (steps) {
-    WriteTwoStepOutputs(*steps, dir / "segmentation");
-    for (const ObjectSegmentation& s : steps->objects) reconstruct.object_images[s.id] = s.inpainted_bgr;
-  }
-  Scene scene = ReconstructScene(frame, reconstruct);
-  WriteSceneOutputs(scene, frame.rgb, dir);
+  const Scene scene = options.build_scene(item.frame, dir);
   r.objects = static_cast<int>(scene.objects.size());
   for (const SceneObject& o : scene.objects) r.objects_ok += o.ok;
 
@@ -94,10 +85,10 @@ FrameResult ProcessFrame(const BatchItem& item, const fs::path& out_dir, const B
 }  // namespace
 
 nlohmann::json FrameResultToJson(const FrameResult& r) {
-  return {{"name", r.name},         {"frame", r.frame},         {"status", r.ok ? "ok" : "failed"},
-          {"reason", r.reason},     {"seconds", r.seconds},     {"objects", r.objects},
-          {"objects_ok", r.objects_ok}, {"questions", r.questions}, {"answered", r.answered},
-          {"resumed", r.resumed}};
+  return {
+      {"name", r.name},         {"frame", r.frame},     {"status", r.ok ? "ok" : "failed"}, {"reason", r.reason},
+      {"seconds", r.seconds},   {"objects", r.objects}, {"objects_ok", r.objects_ok},       {"questions", r.questions},
+      {"answered", r.answered}, {"resumed", r.resumed}};
 }
 
 FrameResult FrameResultFromJson(const nlohmann::json& j, const std::string& what) {
@@ -132,6 +123,7 @@ int BatchReport::Resumed() const {
 
 BatchReport RunBatch(const std::vector<BatchItem>& items, const fs::path& out_dir, const BatchOptions& options) {
   if (options.jobs < 1) throw Error(fmt::format("--jobs {}: must be at least 1", options.jobs));
+  if (!options.build_scene) throw Error("batch: no scene builder given");
   fs::create_directories(out_dir);
   BatchReport report;
   report.frames.resize(items.size());

@@ -2,14 +2,12 @@
 
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "spatialpin/eval/batch/batch_manifest.h"
-#include "spatialpin/scene/perception.h"
-#include "spatialpin/scene/reconstruct.h"
+#include "spatialpin/scene/scene.h"
 
 namespace spatialpin::batch {
 
@@ -31,10 +29,15 @@ struct FrameResult {
 nlohmann::json FrameResultToJson(const FrameResult& r);
 FrameResult FrameResultFromJson(const nlohmann::json& j, const std::string& what);
 
+// Turns a frame folder into its scene and writes the scene's files into
+// `dir` (the command line's ScenePipeline and WriteSceneResult: the batch
+// gets every scene flag, the config file, ablations and the VLM stages).
+// Called from `jobs` threads at once. Throws for a frame that cannot be used.
+using SceneBuilder = std::function<Scene(const std::filesystem::path& frame_dir, const std::filesystem::path& dir)>;
+
 struct BatchOptions {
-  int jobs = 1;                  // frames in flight at once
-  PerceptionOptions perception;  // run on each frame before reconstruction
-  ReconstructOptions reconstruct;
+  int jobs = 1;  // frames in flight at once
+  SceneBuilder build_scene;
   std::string summary_name = "summary.jsonl";
   // Called once per frame as it finishes or is skipped, one call at a time.
   std::function<void(const FrameResult&, int done, int total)> on_frame;
@@ -46,9 +49,8 @@ struct BatchReport {
   int Resumed() const;
 };
 
-// Runs every item into `out_dir/<name>/`: the perception backends, the
-// reconstruction and WriteSceneOutputs (scene.json, context.txt, axes.png,
-// meshes/, scene.glb; segmentation/ when a segmenter ran), answers.jsonl
+// Runs every item into `out_dir/<name>/`: build_scene's files (scene.json,
+// context.txt, axes.png, meshes/, scene.glb, ...), answers.jsonl
 // (AnswerToJson per question, or {"question", "error"} when it names an
 // object that failed) and result.json (FrameResultToJson). A frame is built
 // in `out_dir/.<name>.partial/` and renamed into place when complete, so a
@@ -56,7 +58,8 @@ struct BatchReport {
 // folder holding result.json is skipped as finished. A frame that fails
 // (unreadable image, no depth, ...) is recorded with its reason and the
 // others go on. Writes `out_dir/<summary_name>` (one FrameResultToJson line
-// per item, atomically) at the end.
+// per item, atomically) at the end. Throws spatialpin::Error for jobs < 1 or
+// no build_scene.
 BatchReport RunBatch(const std::vector<BatchItem>& items, const std::filesystem::path& out_dir,
                      const BatchOptions& options);
 

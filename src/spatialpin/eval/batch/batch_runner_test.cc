@@ -53,7 +53,7 @@ TEST_F(BatchRunner, WritesWhatSceneAndAskGiveForEveryFrame) {
     const fs::path out = dir_ / "out" / items[i].name;
     // The same reconstruction and answers as the library calls `scene` and `ask` make.
     Frame frame = LoadFrame(items[i].frame);
-    const Scene expected = ReconstructScene(frame, options.reconstruct);
+    const Scene expected = ReconstructScene(frame, testing::FastReconstruct());
     nlohmann::json written = SceneToJson(ReadSceneJson(out / "scene.json")), direct = SceneToJson(expected);
     ASSERT_EQ(written["objects"].size(), direct["objects"].size());
     // scene.json keeps ~16 digits: equal to the last bit or two.
@@ -152,10 +152,12 @@ TEST_F(BatchRunner, ConcurrentJobsWriteTheSameOutputs) {
           << item.name << "/" << f;
 }
 
-TEST_F(BatchRunner, RejectsZeroJobs) {
-  BatchOptions options;
+TEST_F(BatchRunner, RejectsZeroJobsAndNoSceneBuilder) {
+  BatchOptions options = testing::FastOptions();
   options.jobs = 0;
   EXPECT_THAT(spatialpin::testing::ErrorOf([&] { RunBatch({}, dir_ / "out", options); }), HasSubstr("--jobs 0"));
+  EXPECT_THAT(spatialpin::testing::ErrorOf([&] { RunBatch({}, dir_ / "out", BatchOptions{}); }),
+              HasSubstr("no scene builder"));
 }
 
 }  // namespace

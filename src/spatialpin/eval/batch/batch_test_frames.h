@@ -7,6 +7,8 @@
 
 #include "spatialpin/eval/batch/batch_runner.h"
 #include "spatialpin/eval/synth/synth_dataset.h"
+#include "spatialpin/reason/scene_outputs.h"
+#include "spatialpin/scene/reconstruct.h"
 
 namespace spatialpin::batch::testing {
 
@@ -20,10 +22,23 @@ inline void WriteSmallSynthFrames(const std::filesystem::path& dir, int scenes, 
   synth::WriteSynthDataset(dir, scenes, seed, options, false, 1);
 }
 
+inline ReconstructOptions FastReconstruct() {
+  ReconstructOptions options;
+  options.templates.icosphere_level = 1;
+  options.templates.threads = 1;
+  return options;
+}
+
+// The command line's flow is cli/scene_pipeline (above this layer); here the
+// bare reconstruction and its outputs.
 inline BatchOptions FastOptions() {
   BatchOptions options;
-  options.reconstruct.templates.icosphere_level = 1;
-  options.reconstruct.templates.threads = 1;
+  options.build_scene = [](const std::filesystem::path& frame_dir, const std::filesystem::path& dir) {
+    const Frame frame = LoadFrame(frame_dir);
+    Scene scene = ReconstructScene(frame, FastReconstruct());
+    WriteSceneOutputs(scene, frame.rgb, dir);
+    return scene;
+  };
   return options;
 }
 
