@@ -1,39 +1,51 @@
 // `spatialpin serve`: the JSON REST API (eval/serve/spatial_server.h).
 
+#include <fmt/format.h>
 #include <pthread.h>
 #include <signal.h>
 
 #include <atomic>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <thread>
 
-#include <fmt/format.h>
-
 #include "spatialpin/cli/commands.h"
+#include "spatialpin/cli/scene_pipeline.h"
 #include "spatialpin/eval/serve/spatial_server.h"
-#include "spatialpin/models/models_config.h"
-#include "spatialpin/scene/reconstructors.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::cli {
 
 void RegisterServeCommand(CLI::App& app) {
   struct Args {
-    std::string host = "127.0.0.1", config;
+    std::string host = "127.0.0.1";
     int port = 8080;
     double max_request_mb = 32;
     size_t max_scenes = 64;
-    int threads = 8, read_timeout_s = 20, write_timeout_s = 20, template_threads = 1;
+    int threads = 8, read_timeout_s = 20, write_timeout_s = 20;
     bool quiet = false;
+    SceneFlags scene;
   };
   auto a = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand(
-      "serve", "JSON REST API: POST /v1/scene (multipart), /v1/ask, /v1/plan; GET /healthz");
+  CLI::App* cmd =
+      app.add_subcommand("serve", "JSON REST API: POST /v1/scene (multipart), /v1/ask, /v1/plan; GET /healthz");
+  // /v1/scene runs `spatialpin scene`'s pipeline with its flags; here
+  // --threads is the request pool, so template matching has its own flag.
+  AddSceneFlags(cmd, &a->scene);
+  cmd->remove_option(cmd->get_option("--threads"));
+  a->scene.opt.templates.threads = 1;
+  cmd->add_option("--template-threads", a->scene.opt.templates.threads,
+                  "Template-matching threads per /v1/scene (0 = all cores)")
+      ->capture_default_str();
   cmd->add_option("--host", a->host, "Address to listen on")->capture_default_str();
-  cmd->add_option("--port", a->port, "Port (0: one the OS picks, printed)")->capture_default_str()->check(CLI::Range(0, 65535));
-  cmd->add_option("--threads", a->threads, "Requests served at once")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--port", a->port, "Port (0: one the OS picks, printed)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 65535));
+  cmd->add_option("--threads", a->threads, "Requests served at once")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--max-request-mb", a->max_request_mb, "Larger request bodies get 413")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -42,23 +54,19 @@ void RegisterServeCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--read-timeout", a->read_timeout_s, "Seconds a socket read may take")->capture_default_str();
   cmd->add_option("--write-timeout", a->write_timeout_s, "Seconds a socket write may take")->capture_default_str();
-  cmd->add_option("--template-threads", a->template_threads, "Template-matching threads per /v1/scene (0 = all cores)")
-      ->capture_default_str();
-  cmd->add_option("--config", a->config, "Models config file (as `spatialpin scene --config`)");
   cmd->add_flag("--quiet", a->quiet, "No access log on stderr");
-  cmd->callback([a] {
-    const ModelsConfig models = a->config.empty() ? ModelsConfig{} : ModelsConfig::Load(a->config);
+  cmd->callback([a, cmd] {
+    const ScenePipeline pipeline(a->scene, *cmd);  // bad backend names fail before the port opens
     serve::ServerOptions options;
     options.max_request_bytes = static_cast<size_t>(a->max_request_mb * 1024 * 1024);
     options.read_timeout_s = a->read_timeout_s;
     options.write_timeout_s = a->write_timeout_s;
     options.threads = a->threads;
     options.max_scenes = a->max_scenes;
-    options.perception = PerceptionFromConfig(models);
-    options.reconstruct.templates.threads = a->template_threads;
-    const auto reconstructor =
-        MakeReconstructor(models.reconstructor.spec, options.reconstruct.lift, models.reconstructor.options.kserve);
-    options.reconstruct.reconstructor = reconstructor.get();
+    options.scene_flow = [&pipeline](const std::filesystem::path& frame_dir) {
+      SceneResult r = pipeline.Reconstruct(frame_dir);
+      return serve::ServedScene{std::move(r.scene), r.conversation ? r.conversation->Context() : ""};
+    };
     if (!a->quiet) options.access_log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
 
     // SIGINT / SIGTERM are taken by one thread that stops the server (a

@@ -2,28 +2,55 @@
 // stops cleanly on SIGTERM and SIGINT.
 
 #include <arpa/inet.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <csignal>
+#include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
 #include "spatialpin/cli/cli_run_test.h"
+#include "spatialpin/models/fake_openai_server_test.h"  // last: httplib
 #include "spatialpin/util/temp_dir_test.h"
-
-#include <httplib.h>  // last
 
 namespace spatialpin::testing {
 namespace {
 
+using spatialpin::testing::CompletionBody;
+using spatialpin::testing::FakeOpenAiServer;
+using spatialpin::testing::ScriptedReply;
 using ::testing::HasSubstr;
 
-class ServeCli : public TempDirTest {};
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+class ServeCli : public TempDirTest {
+ protected:
+  // A started `spatialpin serve ARGS --port 0 --quiet`'s port (-1 when it printed no banner).
+  static int PortOf(CliProcess& server) {
+    const std::string banner = server.ReadLine();
+    if (banner.find("listening on http://127.0.0.1:") == std::string::npos) return -1;
+    return std::stoi(banner.substr(banner.rfind(':') + 1));
+  }
+  // A frame folder's files (and, with `meshes`, its meshes) as /v1/scene parts.
+  static httplib::MultipartFormDataItems PartsOf(const fs::path& frame, bool meshes) {
+    httplib::MultipartFormDataItems items = {{"image", ReadFileBytes(frame / "rgb.png"), "rgb.png", "image/png"},
+                                             {"depth", ReadFileBytes(frame / "depth.png"), "depth.png", "image/png"},
+                                             {"camera", ReadFileBytes(frame / "camera.json"), "camera.json", ""},
+                                             {"objects", ReadFileBytes(frame / "objects.json"), "objects.json", ""}};
+    for (const auto& e : fs::directory_iterator(frame / "masks"))
+      items.push_back({e.path().stem().string(), ReadFileBytes(e.path()), e.path().filename().string(), "image/png"});
+    if (meshes)
+      for (const auto& e : fs::directory_iterator(frame / "meshes"))
+        items.push_back(
+            {"mesh_" + e.path().stem().string().substr(4), ReadFileBytes(e.path()), e.path().filename().string(), ""});
+    return items;
+  }
+};
 
 TEST_F(ServeCli, ServesAndStopsOnEitherSignal) {
   for (const int signal : {SIGTERM, SIGINT}) {
@@ -44,6 +71,71 @@ TEST_F(ServeCli, ServesAndStopsOnEitherSignal) {
     EXPECT_EQ(server.Wait(), 0);
     EXPECT_THAT(server.ReadLine(), HasSubstr(signal == SIGTERM ? "stopped (SIGTERM)" : "stopped (SIGINT)"));
   }
+}
+
+// /v1/scene runs the scene flags' pipeline: the VLM stages (recorded from a
+// loopback OpenAI server, then replayed offline) and the reconstructor flags.
+TEST_F(ServeCli, SceneRunsTheConfiguredPipelineWithItsVlm) {
+  ASSERT_EQ(RunCli("synth --scenes 1 --seed 8 --width 160 --height 120 --max-objects 2 --threads 1 -o " +
+                       Quote(dir_ / "synth"),
+                   dir_)
+                .code,
+            0);
+  const fs::path frame = dir_ / "synth" / "scene_0000";
+  const std::string reply =
+      "Object 0: name=first thing; color=red; texture=matte; location=left\n"
+      "Object 1: name=second thing; color=blue; texture=glossy; location=right\n"
+      "Conclusion: horizontal";
+  const std::vector<std::string> common = {"serve", "--port", "0",           "--quiet",   "--icosphere-level",
+                                           "1",     "--vlm",  "--vlm-model", "test-model"};
+  const auto serve = [&](std::vector<std::string> extra, bool meshes) {
+    std::vector<std::string> args = common;
+    args.insert(args.end(), extra.begin(), extra.end());
+    CliProcess server(args, dir_ / "serve.err");
+    const int port = PortOf(server);
+    json body;
+    if (port > 0) {
+      httplib::Client client("127.0.0.1", port);
+      client.set_read_timeout(120, 0);
+      const auto r = client.Post("/v1/scene", PartsOf(frame, meshes));
+      if (r) body = json::parse(r->body);
+      EXPECT_TRUE(r && r->status == 200) << (r ? r->body : "no reply");
+    }
+    server.Signal(SIGTERM);
+    EXPECT_EQ(server.Wait(), 0) << ReadFileBytes(dir_ / "serve.err");
+    return body;
+  };
+  json live;
+  {
+    FakeOpenAiServer vlm(std::vector<ScriptedReply>(3, {200, CompletionBody(reply)}));
+    live = serve({"--vlm-base-url", vlm.BaseUrl(), "--vlm-record", (dir_ / "cassette").string()}, true);
+    EXPECT_EQ(vlm.received().size(), 3u);  // objects, canonicalization, context
+  }
+  ASSERT_TRUE(live.contains("scene")) << live.dump();
+  EXPECT_EQ(live["vlm_context"], reply);
+  for (const json& o : live["scene"]["objects"]) EXPECT_EQ(o["mesh"]["source"], "given") << o.dump();
+  const json replayed = serve({"--vlm-replay", (dir_ / "cassette").string()}, true);
+  EXPECT_EQ(replayed["vlm_context"], reply);
+  EXPECT_EQ(replayed["scene"], live["scene"]);
+  // The same request to a server started with --depth-lift: the uploaded meshes are not used.
+  CliProcess lifted({"serve", "--port", "0", "--quiet", "--icosphere-level", "1", "--depth-lift"}, dir_ / "lift.err");
+  const int port = PortOf(lifted);
+  ASSERT_GT(port, 0) << ReadFileBytes(dir_ / "lift.err");
+  {
+    httplib::Client client("127.0.0.1", port);
+    client.set_read_timeout(120, 0);
+    const auto r = client.Post("/v1/scene", PartsOf(frame, true));
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << r->body;
+    for (const json& o : json::parse(r->body)["scene"]["objects"]) EXPECT_EQ(o["mesh"]["source"], "depth-lift");
+  }
+  lifted.Signal(SIGTERM);
+  EXPECT_EQ(lifted.Wait(), 0);
+  // A bad backend fails before the port opens.
+  CliProcess bad({"serve", "--port", "0", "--reconstructor", "telepathy"}, dir_ / "bad.err");
+  EXPECT_EQ(bad.ReadLine(10000), "");
+  EXPECT_EQ(bad.Wait(), 1);
+  EXPECT_THAT(ReadFileBytes(dir_ / "bad.err"), HasSubstr("telepathy"));
 }
 
 TEST_F(ServeCli, APortInUseIsOneErrorLine) {

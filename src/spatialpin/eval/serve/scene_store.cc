@@ -22,7 +22,7 @@ SceneStore::SceneStore(size_t capacity) : capacity_(capacity) {
   if (capacity < 1) throw Error("scene store: the capacity must be at least 1 scene");
 }
 
-std::string SceneStore::Add(std::shared_ptr<const Scene> scene) {
+std::string SceneStore::Add(std::shared_ptr<const ServedScene> scene) {
   std::lock_guard<std::mutex> lock(mutex_);
   std::string id;
   do id = RandomId();
@@ -36,7 +36,7 @@ std::string SceneStore::Add(std::shared_ptr<const Scene> scene) {
   return id;
 }
 
-std::shared_ptr<const Scene> SceneStore::Find(const std::string& id) {
+std::shared_ptr<const ServedScene> SceneStore::Find(const std::string& id) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto it = by_id_.find(id);
   if (it == by_id_.end()) return nullptr;

@@ -12,6 +12,12 @@
 
 namespace spatialpin::serve {
 
+// A scene the server made, with what came with it.
+struct ServedScene {
+  Scene scene;
+  std::string vlm_context;  // the VLM's context paragraph; "" without a VLM
+};
+
 // The server's scenes, by id, at most `capacity` of them: adding one past
 // that drops the least recently used. Ids are 128 random bits, so a client
 // reaches only the scenes whose ids it was given. Scenes are shared
@@ -21,13 +27,13 @@ class SceneStore {
  public:
   explicit SceneStore(size_t capacity);
 
-  std::string Add(std::shared_ptr<const Scene> scene);
-  std::shared_ptr<const Scene> Find(const std::string& id);  // nullptr when unknown or dropped; marks it used
+  std::string Add(std::shared_ptr<const ServedScene> scene);
+  std::shared_ptr<const ServedScene> Find(const std::string& id);  // nullptr when unknown or dropped; marks it used
   size_t Size() const;
   size_t Capacity() const { return capacity_; }
 
  private:
-  using Entry = std::pair<std::string, std::shared_ptr<const Scene>>;
+  using Entry = std::pair<std::string, std::shared_ptr<const ServedScene>>;
   const size_t capacity_;
   mutable std::mutex mutex_;
   std::list<Entry> entries_;  // most recently used first

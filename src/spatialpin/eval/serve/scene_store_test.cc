@@ -13,21 +13,21 @@
 namespace spatialpin::serve {
 namespace {
 
-std::shared_ptr<const Scene> Named(const std::string& frame) {
-  auto s = std::make_shared<Scene>();
-  s->frame_dir = frame;
+std::shared_ptr<const ServedScene> Named(const std::string& frame) {
+  auto s = std::make_shared<ServedScene>();
+  s->scene.frame_dir = frame;
   return s;
 }
 
 TEST(SceneStore, DropsTheLeastRecentlyUsedBeyondItsCapacity) {
   SceneStore store(2);
   const std::string a = store.Add(Named("a")), b = store.Add(Named("b"));
-  EXPECT_EQ(store.Find(a)->frame_dir, "a");  // a is now the most recent
+  EXPECT_EQ(store.Find(a)->scene.frame_dir, "a");  // a is now the most recent
   const std::string c = store.Add(Named("c"));
   EXPECT_EQ(store.Size(), 2u);
   EXPECT_EQ(store.Find(b), nullptr);
-  EXPECT_EQ(store.Find(a)->frame_dir, "a");
-  EXPECT_EQ(store.Find(c)->frame_dir, "c");
+  EXPECT_EQ(store.Find(a)->scene.frame_dir, "a");
+  EXPECT_EQ(store.Find(c)->scene.frame_dir, "c");
   EXPECT_EQ(store.Find("0123"), nullptr);
 }
 
@@ -53,7 +53,7 @@ TEST(SceneStore, ConcurrentClientsFindTheirOwnScenes) {
         const std::string mine = std::to_string(t) + "/" + std::to_string(k);
         const std::string id = store.Add(Named(mine));
         const auto found = store.Find(id);
-        if (!found || found->frame_dir != mine) ++wrong;
+        if (!found || found->scene.frame_dir != mine) ++wrong;
       }
     });
   for (auto& th : threads) th.join();

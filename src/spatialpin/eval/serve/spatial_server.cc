@@ -1,23 +1,25 @@
 #include "spatialpin/eval/serve/spatial_server.h"
 
+#include <fmt/format.h>
+#include <httplib.h>  // last: after OpenCV and Eigen
+
 #include <atomic>
 #include <chrono>
-#include <thread>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "spatialpin/eval/serve/api_error.h"
 #include "spatialpin/eval/serve/request_frame.h"
+#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/mesh/glb_writer.h"
 #include "spatialpin/plan/motion_plan.h"
 #include "spatialpin/plan/trajectory.h"
 #include "spatialpin/plan/waypoints.h"
 #include "spatialpin/reason/geometric_answerer.h"
+#include "spatialpin/reason/scene_outputs.h"
 #include "spatialpin/scene/json_read.h"
 #include "spatialpin/scene/scene_json.h"
 #include "spatialpin/util/error.h"
-
-#include <httplib.h>  // last: after OpenCV and Eigen
 
 namespace spatialpin::serve {
 namespace {
@@ -67,13 +69,32 @@ std::vector<std::string> Questions(const JsonAt& body) {
 // broken multipart) as its one error body.
 std::pair<std::string, std::string> DefaultError(const httplib::Request& req, int status, size_t max_bytes) {
   switch (status) {
-    case 404: return {"not_found", fmt::format("no endpoint {} {}", req.method, req.path)};
-    case 413: return {"too_large", fmt::format("the request is over the server's limit of {} bytes", max_bytes)};
-    case 400: return {"malformed_request", "the request could not be read (bad HTTP, multipart or header)"};
-    case 408: return {"timeout", "the request was not received in time"};
-    default: return {"http_" + std::to_string(status), fmt::format("HTTP status {}", status)};
+    case 404:
+      return {"not_found", fmt::format("no endpoint {} {}", req.method, req.path)};
+    case 413:
+      return {"too_large", fmt::format("the request is over the server's limit of {} bytes", max_bytes)};
+    case 400:
+      return {"malformed_request", "the request could not be read (bad HTTP, multipart or header)"};
+    case 408:
+      return {"timeout", "the request was not received in time"};
+    default:
+      return {"http_" + std::to_string(status), fmt::format("HTTP status {}", status)};
   }
 }
+
+// The objects as one GLB file's bytes, placed as scene.glb places them.
+std::string GlbBytes(const std::vector<const SceneObject*>& objects) {
+  GlbScene glb;
+  for (const SceneObject* o : objects)
+    glb.Add(fmt::format("obj_{}_{}", o->id, o->name), o->mesh_world, GltfFromWorld());
+  const TempFolder dir;
+  WriteGlb(dir.path() / "mesh.glb", glb);
+  return ReadFileBytes(dir.path() / "mesh.glb");
+}
+
+bool HasMesh(const SceneObject& o) { return o.ok && !o.mesh_world.vertices.empty() && !o.mesh_world.faces.empty(); }
+
+constexpr const char* kIdPattern = "([0-9a-f]{32})";
 
 }  // namespace
 
@@ -81,10 +102,11 @@ struct SpatialServer::Impl {
   explicit Impl(ServerOptions o) : options(std::move(o)), store(options.max_scenes) {}
 
   json Health() const {
-    return {{"status", "ok"}, {"scenes", store.Size()}, {"max_scenes", store.Capacity()}, {"version", SPATIALPIN_VERSION}};
+    return {
+        {"status", "ok"}, {"scenes", store.Size()}, {"max_scenes", store.Capacity()}, {"version", SPATIALPIN_VERSION}};
   }
 
-  std::shared_ptr<const Scene> FindScene(const std::string& id) {
+  std::shared_ptr<const ServedScene> FindScene(const std::string& id) {
     auto scene = store.Find(id);
     if (!scene)
       throw ApiError(404, "unknown_scene",
@@ -96,22 +118,58 @@ struct SpatialServer::Impl {
   json PostScene(const httplib::Request& req) {
     if (!req.is_multipart_form_data())
       throw ApiError(400, "expected_multipart",
-                     "POST /v1/scene takes multipart/form-data: image [, depth, camera, objects, masks | obj_<id>]");
+                     "POST /v1/scene takes multipart/form-data: image [, depth, camera, objects, masks | obj_<id>, "
+                     "mesh_<id>]");
     std::vector<RequestPart> parts;
     for (const auto& [name, file] : req.files) parts.push_back({name, file.content});
-    Frame frame = FrameFromParts(parts);
-    Scene scene;
+    const RequestFrame frame(parts);
+    ServedScene served;
     try {
-      ReconstructOptions reconstruct = options.reconstruct;
-      if (const auto steps = ApplyPerception(frame, options.perception))
-        for (const ObjectSegmentation& s : steps->objects) reconstruct.object_images[s.id] = s.inpainted_bgr;
-      scene = ReconstructScene(frame, reconstruct);
+      served = options.scene_flow(frame.dir());
     } catch (const std::exception& e) {
-      throw ApiError(422, "cannot_reconstruct", e.what());
+      throw ApiError(422, "cannot_reconstruct", frame.Explain(e.what()));
     }
-    json scene_json = SceneToJson(scene);
-    const std::string id = store.Add(std::make_shared<const Scene>(std::move(scene)));
-    return {{"scene_id", id}, {"scene", std::move(scene_json)}};
+    served.scene.frame_dir.clear();  // the request's folder, gone with it
+    for (SceneObject& o : served.scene.objects) {
+      o.mesh_path.clear();  // the meshes are served as URLs instead
+      o.failure_reason = frame.Explain(o.failure_reason);
+    }
+    auto stored = std::make_shared<const ServedScene>(std::move(served));
+    const std::string id = store.Add(stored);
+    return SceneBody(id, *stored);
+  }
+
+  static json SceneBody(const std::string& id, const ServedScene& served) {
+    json body{{"scene_id", id}, {"scene", SceneToJson(served.scene)}};
+    if (!served.vlm_context.empty()) body["vlm_context"] = served.vlm_context;
+    json meshes = json::object();
+    for (const SceneObject& o : served.scene.objects)
+      if (HasMesh(o)) meshes[std::to_string(o.id)] = fmt::format("/v1/scene/{}/mesh/{}.glb", id, o.id);
+    if (!meshes.empty()) body["glb"] = fmt::format("/v1/scene/{}/scene.glb", id);
+    body["meshes"] = std::move(meshes);
+    return body;
+  }
+
+  void SendGlb(const httplib::Request& req, httplib::Response& res) {
+    try {
+      const auto served = FindScene(req.matches[1]);
+      std::vector<const SceneObject*> objects;
+      for (const SceneObject& o : served->scene.objects)
+        if (HasMesh(o) && (req.matches.size() < 3 || std::to_string(o.id) == req.matches[2].str()))
+          objects.push_back(&o);
+      if (objects.empty())
+        throw ApiError(404, "no_mesh",
+                       req.matches.size() < 3
+                           ? fmt::format("scene '{}' has no reconstructed object", req.matches[1].str())
+                           : fmt::format("scene '{}' has no reconstructed object {} (see its \"meshes\")",
+                                         req.matches[1].str(), req.matches[2].str()));
+      res.status = 200;
+      res.set_content(GlbBytes(objects), "model/gltf-binary");
+    } catch (const ApiError& e) {
+      Reply(res, e.status(), ErrorBody(e.code(), e.what()));
+    } catch (const std::exception& e) {
+      Reply(res, 500, ErrorBody("internal", e.what()));
+    }
   }
 
   json Ask(const httplib::Request& req) {
@@ -124,7 +182,8 @@ struct SpatialServer::Impl {
     std::shared_ptr<const Scene> scene;
     if (body.contains("scene_id")) {
       out["scene_id"] = at["scene_id"].String();
-      scene = FindScene(out["scene_id"]);
+      const auto served = FindScene(out["scene_id"]);
+      scene = std::shared_ptr<const Scene>(served, &served->scene);
     } else {
       scene = std::make_shared<const Scene>(SceneFromJson(body["scene"], "request field 'scene'"));
     }
@@ -144,7 +203,8 @@ struct SpatialServer::Impl {
     const json body = ParseBody(req);
     const JsonAt at(body, "request");
     const std::string id = at["scene_id"].String();
-    const auto scene = FindScene(id);
+    const auto served = FindScene(id);
+    const Scene* scene = &served->scene;
     MotionPlan plan;
     const json& text = at["plan"].value();
     if (text.is_string())
@@ -170,6 +230,11 @@ struct SpatialServer::Impl {
   void Routes() {
     http.Get("/healthz", Guard([this](const httplib::Request&) { return Health(); }));
     http.Post("/v1/scene", Guard([this](const httplib::Request& r) { return PostScene(r); }));
+    http.Get(fmt::format("/v1/scene/{}", kIdPattern),
+             Guard([this](const httplib::Request& r) { return SceneBody(r.matches[1], *FindScene(r.matches[1])); }));
+    const auto glb = [this](const httplib::Request& req, httplib::Response& res) { SendGlb(req, res); };
+    http.Get(fmt::format("/v1/scene/{}/scene\\.glb", kIdPattern), glb);
+    http.Get(fmt::format("/v1/scene/{}/mesh/(\\d{{1,9}})\\.glb", kIdPattern), glb);
     http.Post("/v1/ask", Guard([this](const httplib::Request& r) { return Ask(r); }));
     http.Post("/v1/plan", Guard([this](const httplib::Request& r) { return Plan(r); }));
     const auto wrong_method = [](const char* allowed) {
@@ -210,6 +275,7 @@ struct SpatialServer::Impl {
 SpatialServer::SpatialServer(ServerOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
   const ServerOptions& o = impl_->options;
   if (o.threads < 1) throw Error(fmt::format("serve: --threads {} must be at least 1", o.threads));
+  if (!o.scene_flow) throw Error("serve: no scene flow given");
   impl_->http.set_payload_max_length(o.max_request_bytes);
   impl_->http.set_read_timeout(o.read_timeout_s, 0);
   impl_->http.set_write_timeout(o.write_timeout_s, 0);
@@ -222,7 +288,8 @@ SpatialServer::~SpatialServer() { Stop(); }
 
 int SpatialServer::Bind(const std::string& host, int port) {
   const int bound = port == 0 ? impl_->http.bind_to_any_port(host) : (impl_->http.bind_to_port(host, port) ? port : -1);
-  if (bound < 0) throw Error(fmt::format("serve: cannot listen on {}:{} (in use, or not an address of this machine)", host, port));
+  if (bound < 0)
+    throw Error(fmt::format("serve: cannot listen on {}:{} (in use, or not an address of this machine)", host, port));
   return bound;
 }
 

@@ -1,31 +1,42 @@
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
 
 #include "spatialpin/eval/serve/scene_store.h"
-#include "spatialpin/scene/perception.h"
-#include "spatialpin/scene/reconstruct.h"
 
 namespace spatialpin::serve {
+
+// Turns a frame folder (a request's parts, written out) into its scene: the
+// command line's ScenePipeline, so the server gets every scene flag, the
+// config file, ablations and the VLM stages. Called from several request
+// threads at once; what it throws becomes a 422.
+using SceneFlow = std::function<ServedScene(const std::filesystem::path& frame_dir)>;
 
 struct ServerOptions {
   size_t max_request_bytes = 32u << 20;  // larger bodies get 413
   int read_timeout_s = 20;               // per socket read / write
   int write_timeout_s = 20;
-  int threads = 8;                       // requests served at once
-  size_t max_scenes = 64;                // the scene store's capacity (least recently used dropped)
-  PerceptionOptions perception;          // run on each posted frame
-  ReconstructOptions reconstruct;
+  int threads = 8;         // requests served at once
+  size_t max_scenes = 64;  // the scene store's capacity (least recently used dropped)
+  SceneFlow scene_flow;    // required
   // One line per request ("POST /v1/ask 200"), from the serving thread; null: none.
   std::function<void(const std::string&)> access_log;
 };
 
 // The JSON REST API over cpp-httplib:
 //   GET  /healthz    {"status": "ok", "scenes", "max_scenes", "version"}
-//   POST /v1/scene   multipart (request_frame.h's parts) -> {"scene_id", "scene": scene.json's schema}
+//   POST /v1/scene   multipart (request_frame.h's parts)
+//                    -> {"scene_id", "scene": scene.json's schema, "vlm_context"?: text,
+//                        "glb": URL of the whole scene, "meshes": {"<object id>": URL}}
+//   GET  /v1/scene/ID                  the same body again
+//   GET  /v1/scene/ID/scene.glb        every reconstructed object (model/gltf-binary)
+//   GET  /v1/scene/ID/mesh/OBJ.glb     one object's placed mesh
+//        GLB vertices are the scene's world frame (metres, z up); the root
+//        node turns it y-up for glTF viewers, as scene.glb does.
 //   POST /v1/ask     {"scene_id" | "scene": scene.json, "questions": [..]}
 //                    -> {"scene_id"?, "answers": [AnswerToJson | {"question", "error": {"code", "message"}}]}
 //   POST /v1/plan    {"scene_id", "plan": text | motion-plan JSON, "object"?, "seed"?}
@@ -34,6 +45,7 @@ struct ServerOptions {
 // JSON, multipart or parts; 404 unknown path or scene id; 405 wrong method;
 // 413 body over the limit; 422 a frame or plan that cannot be reconstructed
 // or planned; 500 an internal error. Requests share nothing but the store.
+// Throws spatialpin::Error for threads < 1 or no scene_flow.
 class SpatialServer {
  public:
   explicit SpatialServer(ServerOptions options = {});

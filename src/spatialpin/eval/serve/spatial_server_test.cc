@@ -24,6 +24,7 @@
 #include "spatialpin/scene/scene_json.h"
 #include "spatialpin/util/temp_dir_test.h"
 
+#include <tiny_gltf.h>
 #include <httplib.h>  // last
 
 namespace spatialpin::serve {
@@ -59,8 +60,12 @@ class Server : public spatialpin::testing::TempDirTest {
     TempDirTest::TearDown();
   }
 
+  // The command line's flow is cli/scene_pipeline (above this layer); here
+  // the bare reconstruction.
   void Start(ServerOptions options = {}) {
-    options.reconstruct = batch::testing::FastOptions().reconstruct;
+    options.scene_flow = [](const fs::path& frame_dir) {
+      return ServedScene{ReconstructScene(LoadFrame(frame_dir), batch::testing::FastReconstruct()), ""};
+    };
     server_ = std::make_unique<SpatialServer>(std::move(options));
     port_ = server_->Bind("127.0.0.1", 0);
     thread_ = std::thread([this] { server_->Listen(); });
@@ -74,12 +79,13 @@ class Server : public spatialpin::testing::TempDirTest {
   fs::path Frame(int i) { return dir_ / "synth" / fmt::format("scene_{:04d}", i); }
 
   // What the library computes for frame i, as `spatialpin scene` would
-  // without the synth frame's meshes and amodal masks (the API takes neither).
-  Scene Expected(int i) {
+  // without the synth frame's amodal masks (the API takes none) and, unless
+  // `meshes`, without its meshes.
+  Scene Expected(int i, bool meshes = false) {
     spatialpin::Frame frame = LoadFrame(Frame(i));
-    frame.mesh_paths.clear();
+    if (!meshes) frame.mesh_paths.clear();
     frame.amodal_masks.clear();
-    return ReconstructScene(frame, batch::testing::FastOptions().reconstruct);
+    return ReconstructScene(frame, batch::testing::FastReconstruct());
   }
   std::string FirstQuestion(int i) { return vqa::ReadJsonLines(Frame(i) / "questions.jsonl")[0]["question"]; }
 
@@ -171,6 +177,111 @@ TEST_F(Server, SceneThenAskThenPlanMatchTheLibrary) {
   EXPECT_EQ(trajectory["object"], mover->id);
   EXPECT_EQ(trajectory["poses"], local["poses"]);
   EXPECT_EQ(trajectory["waypoints"], local["waypoints"]);
+}
+
+// A served GLB's one mesh: its POSITION accessor's count and bounds.
+struct GlbMesh {
+  size_t vertices = 0;
+  std::vector<double> min, max;
+};
+std::vector<GlbMesh> ReadGlb(const std::string& bytes) {
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  EXPECT_TRUE(loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                          static_cast<unsigned>(bytes.size())))
+      << err;
+  std::vector<GlbMesh> meshes;
+  for (const auto& m : model.meshes) {
+    const auto& a = model.accessors.at(m.primitives.at(0).attributes.at("POSITION"));
+    meshes.push_back({a.count, a.minValues, a.maxValues});
+  }
+  return meshes;
+}
+
+TEST_F(Server, MeshesComeBackAsGlbInTheWorldFrame) {
+  Start();
+  auto c = Client();
+  const auto posted = c.Post("/v1/scene", PartsOf(Frame(0)));
+  ASSERT_TRUE(posted);
+  ASSERT_EQ(posted->status, 200) << posted->body;
+  const json body = json::parse(posted->body);
+  const std::string id = body["scene_id"];
+  const Scene expected = Expected(0);
+  int with_mesh = 0;
+  for (const SceneObject& o : expected.objects) {
+    if (!o.ok) continue;
+    ++with_mesh;
+    const std::string url = fmt::format("/v1/scene/{}/mesh/{}.glb", id, o.id);
+    ASSERT_EQ(body["meshes"][std::to_string(o.id)], url);
+    const auto glb = c.Get(url);
+    ASSERT_TRUE(glb);
+    ASSERT_EQ(glb->status, 200) << glb->body;
+    EXPECT_EQ(glb->get_header_value("Content-Type"), "model/gltf-binary");
+    const auto meshes = ReadGlb(glb->body);
+    ASSERT_EQ(meshes.size(), 1u);
+    EXPECT_EQ(meshes[0].vertices, o.mesh_world.vertices.size());
+    // The vertices are the world frame's (metres), as the object's box says.
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+    for (const auto& v : o.mesh_world.vertices) {
+      lo = lo.cwiseMin(v.cast<double>());
+      hi = hi.cwiseMax(v.cast<double>());
+    }
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_NEAR(meshes[0].min.at(d), lo[d], 1e-5);
+      EXPECT_NEAR(meshes[0].max.at(d), hi[d], 1e-5);
+    }
+  }
+  ASSERT_GT(with_mesh, 0);
+  EXPECT_EQ(body["meshes"].size(), static_cast<size_t>(with_mesh));
+  const auto whole = c.Get(body["glb"].get<std::string>());
+  ASSERT_TRUE(whole);
+  ASSERT_EQ(whole->status, 200);
+  EXPECT_EQ(ReadGlb(whole->body).size(), static_cast<size_t>(with_mesh));
+  // The scene again by its id; unknown ids and objects are JSON 404s.
+  const auto again = c.Get(fmt::format("/v1/scene/{}", id));
+  ASSERT_TRUE(again);
+  EXPECT_EQ(json::parse(again->body), body);
+  EXPECT_EQ(ErrorOf(c.Get(fmt::format("/v1/scene/{}/mesh/99.glb", id)), 404)["code"], "no_mesh");
+  EXPECT_EQ(ErrorOf(c.Get(fmt::format("/v1/scene/{:032x}/scene.glb", 7)), 404)["code"], "unknown_scene");
+  EXPECT_EQ(ErrorOf(c.Get("/v1/scene/short/scene.glb"), 404)["code"], "not_found");
+}
+
+TEST_F(Server, UploadedMeshesAreTheObjectsModels) {
+  Start();
+  auto c = Client();
+  auto parts = PartsOf(Frame(0));
+  for (const auto& e : fs::directory_iterator(Frame(0) / "meshes"))
+    parts.push_back({"mesh_" + e.path().stem().string().substr(4), ReadFileBytes(e.path()), e.path().filename().string(),
+                     "application/octet-stream"});
+  const auto posted = c.Post("/v1/scene", parts);
+  ASSERT_TRUE(posted);
+  ASSERT_EQ(posted->status, 200) << posted->body;
+  const json got = json::parse(posted->body)["scene"];
+  const json direct = SceneToJson(Expected(0, true));
+  ASSERT_EQ(got["objects"].size(), direct["objects"].size());
+  for (size_t k = 0; k < direct["objects"].size(); ++k) {
+    EXPECT_EQ(got["objects"][k]["mesh"]["source"], "given");
+    for (size_t d = 0; d < 3; ++d)
+      EXPECT_NEAR(got["objects"][k]["center_m"][d].get<double>(), direct["objects"][k]["center_m"][d].get<double>(),
+                  1e-12);
+  }
+  // Not a mesh: 400 naming the part. A mesh that does not parse fails its
+  // object alone, the reason naming the part and no server path.
+  const int first = direct["objects"][0]["id"];
+  const std::string part = fmt::format("mesh_{}", first);
+  auto not_mesh = PartsOf(Frame(0));
+  not_mesh.push_back({part, "\x01\x02 binary junk", "m.bin", "application/octet-stream"});
+  EXPECT_THAT(ErrorOf(c.Post("/v1/scene", not_mesh), 400)["message"].get<std::string>(), HasSubstr("part '" + part + "'"));
+  auto broken = PartsOf(Frame(0));
+  broken.push_back({part, "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n", "m.ply", "text/plain"});
+  const auto unreadable = c.Post("/v1/scene", broken);
+  ASSERT_TRUE(unreadable);
+  ASSERT_EQ(unreadable->status, 200) << unreadable->body;
+  const json object = json::parse(unreadable->body)["scene"]["objects"][0];
+  EXPECT_EQ(object["status"], "failed");
+  EXPECT_THAT(object["reason"].get<std::string>(), HasSubstr("part '" + part + "'"));
+  EXPECT_THAT(unreadable->body, ::testing::Not(HasSubstr("spatialpin-serve-")));
 }
 
 TEST_F(Server, EveryBadRequestGetsOneJsonError) {
@@ -317,7 +428,10 @@ TEST_F(Server, ConcurrentClientsGetTheirOwnAnswers) {
           ++failed;
           return;
         }
-        id = json::parse(posted->body)["scene_id"];
+        const json body = json::parse(posted->body);
+        id = body["scene_id"];
+        const auto glb = c.Get(body["glb"].get<std::string>());
+        if (!glb || glb->status != 200 || !glb->body.starts_with("glTF")) ++failed;
       }
       for (int n = 0; n < kAsks; ++n) {
         // ... the others send it inline, as scene.json.
