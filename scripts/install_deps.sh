@@ -12,6 +12,11 @@ packages=(
   libcli11-dev libspdlog-dev libtinygltf-dev libstb-dev libassimp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+# The opt-in browser test renders report.html in headless Chromium; the
+# package is large, so only `SPATIALPIN_BROWSER_TESTS=1 make test` asks for it.
+if [ "${SPATIALPIN_BROWSER_TESTS:-}" = "1" ]; then
+  packages+=(chromium)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
