@@ -11,8 +11,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "spatialpin/reason/reply_text.h"
 #include "spatialpin/reason/answer_parse.h"
+#include "spatialpin/reason/reply_text.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
