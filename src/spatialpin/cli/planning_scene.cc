@@ -4,14 +4,16 @@ namespace spatialpin::cli {
 
 PlanningScene LoadPlanningScene(const ScenePipeline& pipeline, const std::filesystem::path& input,
                                 const std::filesystem::path& out) {
-  const bool saved_scene = std::filesystem::exists(input / "scene.json");
-  PlanningScene s{pipeline.LoadOrReconstruct(input), {}};
-  std::filesystem::path scene_dir = input;
-  if (!saved_scene) {
-    scene_dir = out / "scene";
-    WriteSceneResult(s.result, scene_dir);
+  PlanningScene s;
+  if (std::filesystem::exists(input / "scene.json")) {
+    s.folder = LoadSceneFolder(input);
+    s.conversation = pipeline.ContextConversation(s.folder.scene, s.folder.rgb, input.string());
+    return s;
   }
-  s.folder = LoadSceneFolder(scene_dir);
+  SceneResult result = pipeline.Reconstruct(input);
+  WriteSceneResult(result, out / "scene");
+  s.folder = LoadSceneFolder(out / "scene");
+  s.conversation = result.conversation;
   return s;
 }
 

@@ -18,6 +18,7 @@
 #include "spatialpin/eval/run/run_stages.h"
 #include "spatialpin/eval/run/stage_runner.h"
 #include "spatialpin/eval/run/tasks_stage.h"
+#include "spatialpin/plan/plan_outputs.h"
 #include "spatialpin/scene/json_read.h"
 #include "spatialpin/util/error.h"
 
@@ -159,8 +160,10 @@ void RegisterRunCommand(CLI::App& app) {
                         "vlm " + pipeline.vlm()->Name() + "; waypoints, RRT* (OMPL), spline smoothing",
                         [&pipeline, options, scene_dir](const StageContext& ctx) {
                           // A new conversation on the saved scene: its context stage, then the task stages.
-                          const auto conversation = pipeline.LoadOrReconstruct(scene_dir).conversation;
-                          return WriteTasksStage(scene_dir, *conversation, options, ctx.dir, ctx.progress);
+                          const SceneFolder folder = LoadSceneFolder(scene_dir);
+                          const auto conversation = pipeline.ContextConversation(folder.scene, folder.rgb,
+                                                                                 scene_dir.string());
+                          return WriteTasksStage(folder, *conversation, options, ctx.dir, ctx.progress);
                         }});
     }
     std::vector<fs::path> report_inputs;

@@ -24,17 +24,16 @@ using spatialpin::testing::CompletionBody;
 using spatialpin::testing::FakeOpenAiServer;
 using spatialpin::testing::Quote;
 using spatialpin::testing::RunCli;
+using spatialpin::testing::ScriptedReply;
+using spatialpin::testing::TwoObjectSceneReplies;
 using ::testing::HasSubstr;
 
 class RunTasks : public spatialpin::testing::TempDirTest {};
 
 TEST_F(RunTasks, TheTasksStagePlansWhatItCanAndTheReportShowsEveryOutcome) {
   ASSERT_EQ(RunCli("synth --scenes 1 --seed 4 --min-objects 2 --max-objects 2 -o " + Quote(dir_ / "synth"), dir_).code, 0);
-  FakeOpenAiServer server({
-      {200, CompletionBody("Object 0: name=first thing; color=red; texture=matte; location=left\n"
-                           "Object 1: name=second thing; color=blue; texture=glossy; location=right")},
-      {200, CompletionBody("Visual cues: a table seen at an angle.\nConclusion: horizontal")},
-      {200, CompletionBody("Two objects stand on a table.")},
+  std::vector<ScriptedReply> script = TwoObjectSceneReplies();
+  script.insert(script.end(), {
       // The tasks stage: the context on the saved scene, then object 0's tasks and plan, then object 1's.
       {200, CompletionBody("Two objects stand on a table.")},
       {200, CompletionBody("Task name: Spin in place\nManipulating object: 0\nInteracting object: 0\n"
@@ -42,6 +41,7 @@ TEST_F(RunTasks, TheTasksStagePlansWhatItCanAndTheReportShowsEveryOutcome) {
       {200, CompletionBody("1. rotate_self: Rotate Manipulating Object [0] around its local axis [z] by [90] degrees.")},
       {200, CompletionBody("Nothing useful can be done here.")},
   });
+  FakeOpenAiServer server(script);
   const auto r = RunCli("run " + Quote(dir_ / "synth" / "scene_0000") + " --tasks --no-video -o " + Quote(dir_ / "out") +
                             " --plain-progress --vlm-base-url " + server.BaseUrl() + " --vlm-model m",
                         dir_);

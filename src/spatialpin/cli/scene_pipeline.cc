@@ -217,14 +217,19 @@ SceneResult ScenePipeline::LoadOrReconstruct(const fs::path& path) const {
       // Image cues are optional for a saved scene; the VLM below says when it needs them.
     }
   }
-  if (vlm_) {
-    if (!r.frame)
-      throw Error(fmt::format("{}: the VLM needs the scene's image, but its frame folder '{}' does not load",
-                              path.string(), r.scene.frame_dir));
-    r.conversation = StartConversation(r.frame->rgb);
-    r.conversation->UnderstandContext(r.scene);
-  }
+  r.conversation = ContextConversation(r.scene, r.frame ? r.frame->rgb : cv::Mat(), path.string());
   return r;
+}
+
+std::shared_ptr<VlmPipeline> ScenePipeline::ContextConversation(const Scene& scene, const cv::Mat& bgr,
+                                                                const std::string& where) const {
+  if (!active_vlm_) return nullptr;
+  if (bgr.empty())
+    throw Error(fmt::format("{}: the VLM needs the scene's image, but its frame folder '{}' does not load", where,
+                            scene.frame_dir));
+  std::shared_ptr<VlmPipeline> conversation = StartConversation(bgr);
+  conversation->UnderstandContext(scene);
+  return conversation;
 }
 
 nlohmann::json ScenePipeline::Describe() const {

@@ -73,6 +73,12 @@ class ScenePipeline {
   // reconstructed.
   SceneResult LoadOrReconstruct(const std::filesystem::path& path) const;
 
+  // A conversation on a scene already built (a saved scene folder), its
+  // context stage run; nullptr without a VLM. With a VLM, an empty `bgr` is
+  // an error naming `where`.
+  std::shared_ptr<VlmPipeline> ContextConversation(const Scene& scene, const cv::Mat& bgr,
+                                                   const std::string& where) const;
+
   // From now on every VLM request first takes a token from `bucket` (shared
   // by every thread reconstructing through this pipeline; it must outlive
   // the pipeline). No effect without --vlm.

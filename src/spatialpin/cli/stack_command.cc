@@ -66,7 +66,7 @@ void RegisterStackCommand(CLI::App& app) {
     stack.grasp_height_fraction = a->grasp_fraction;
     std::optional<GraspReply> reasoned;
     if (use_vlm) {
-      reasoned = planning.result.conversation->ReasonGrasp(folder.scene, a->pick, a->onto);
+      reasoned = planning.conversation->ReasonGrasp(folder.scene, a->pick, a->onto);
       stack.drop_height_m = reasoned->drop_height_m;
       stack.grasp_height_fraction = reasoned->grasp_height_fraction;
     }

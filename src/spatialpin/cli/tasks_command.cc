@@ -53,7 +53,7 @@ void RegisterTasksCommand(CLI::App& app) {
     options.trajectory.seed = a->flags.opt.seed;  // --seed also seeds the obstacle clusters, resampling and RRT*
     options.video = !a->no_video;
     const nlohmann::json summary =
-        DiscoverAndPlanTasks(*planning.result.conversation, planning.folder, out, options, [](const nlohmann::json& t) {
+        DiscoverAndPlanTasks(*planning.conversation, planning.folder, out, options, [](const nlohmann::json& t) {
           const std::string head = fmt::format("task {}: object {} -> {}, {}", t["folder"].get<std::string>(),
                                                t["manipulating_object"].get<int>(), t["interacting_object"].get<int>(),
                                                t["name"].get<std::string>());

@@ -24,6 +24,7 @@ using spatialpin::testing::CompletionBody;
 using spatialpin::testing::FakeOpenAiServer;
 using spatialpin::testing::Quote;
 using spatialpin::testing::RunCli;
+using spatialpin::testing::TwoObjectSceneReplies;
 using spatialpin::testing::ScriptedReply;
 using ::testing::HasSubstr;
 
@@ -55,11 +56,8 @@ TEST_F(TasksCommand, ProposesPlansEveryTaskAndReplaysOffline) {
   ASSERT_EQ(RunCli("synth --scenes 1 --seed 4 --min-objects 2 --max-objects 2 -o " + Quote(dir_ / "synth"), dir_).code,
             0);
   const fs::path frame = dir_ / "synth" / "scene_0000";
-  const std::vector<ScriptedReply> script = {
-      {200, CompletionBody("Object 0: name=first thing; color=red; texture=matte; location=left\n"
-                           "Object 1: name=second thing; color=blue; texture=glossy; location=right")},
-      {200, CompletionBody("Visual cues: a table seen at an angle.\nConclusion: horizontal")},
-      {200, CompletionBody("Two objects stand on a table.")},
+  std::vector<ScriptedReply> script = TwoObjectSceneReplies();
+  script.insert(script.end(), {
       {200, CompletionBody("**Task name:** Lift over\nManipulating object: 0\nInteracting object: 1\n"
                            "Description: Hold object 0 high above object 1.\n\n"
                            "Task name: Vague idea\nManipulating object: 0\nInteracting object: 1\n"
@@ -73,7 +71,7 @@ TEST_F(TasksCommand, ProposesPlansEveryTaskAndReplaysOffline) {
       {200, CompletionBody("I would carefully pick it up and see what happens.")},
       {200,
        CompletionBody("1. rotate_self: Rotate Manipulating Object [0] around its local axis [z] by [90] degrees.")},
-  };
+  });
   const std::string common = "tasks " + Quote(frame) + " --object 0 --no-video ";
   {
     FakeOpenAiServer server(script);

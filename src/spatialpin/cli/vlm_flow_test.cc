@@ -20,6 +20,7 @@ using spatialpin::testing::FakeOpenAiServer;
 using spatialpin::testing::Quote;
 using spatialpin::testing::RunCli;
 using spatialpin::testing::ScriptedReply;
+using spatialpin::testing::TwoObjectSceneReplies;
 using ::testing::HasSubstr;
 
 class VlmFlow : public spatialpin::testing::TempDirTest {};
@@ -28,12 +29,8 @@ TEST_F(VlmFlow, AskRecordsThenReplaysOffline) {
   ASSERT_EQ(RunCli("synth --scenes 1 --seed 4 --min-objects 2 --max-objects 2 -o " + Quote(dir_ / "synth"), dir_).code, 0);
   const fs::path frame = dir_ / "synth" / "scene_0000";
   const std::string question = "How far apart are object 0 and object 1?";
-  const std::vector<ScriptedReply> script = {
-      {200, CompletionBody("Object 0: name=first thing; color=red; texture=matte; location=left\n"
-                           "Object 1: name=second thing; color=blue; texture=glossy; location=right")},
-      {200, CompletionBody("Visual cues: a table seen from above at an angle.\nConclusion: horizontal")},
-      {200, CompletionBody("Two objects stand on a table, side by side.")},
-      {200, CompletionBody("Answer: about 30 cm\nReasoning: their centres are 30 cm apart in the context.")}};
+  std::vector<ScriptedReply> script = TwoObjectSceneReplies("Two objects stand on a table, side by side.");
+  script.push_back({200, CompletionBody("Answer: about 30 cm\nReasoning: their centres are 30 cm apart in the context.")});
   const std::string common = " --answerer vlm --json -q " + Quote(question) + " ";
   {
     FakeOpenAiServer server(script);

@@ -40,6 +40,15 @@ inline std::string CompletionBody(const std::string& text, const std::string& mo
       .dump();
 }
 
+// Replies to the objects, canonicalization and context stages, in that
+// order, for a scene whose objects are 0 and 1.
+inline std::vector<ScriptedReply> TwoObjectSceneReplies(const std::string& context = "Two objects stand on a table.") {
+  return {{200, CompletionBody("Object 0: name=first thing; color=red; texture=matte; location=left\n"
+                               "Object 1: name=second thing; color=blue; texture=glossy; location=right")},
+          {200, CompletionBody("Visual cues: a table seen at an angle.\nConclusion: horizontal")},
+          {200, CompletionBody(context)}};
+}
+
 class FakeOpenAiServer {
  public:
   struct Received {

@@ -8,10 +8,9 @@ namespace spatialpin {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> WriteTasksStage(const fs::path& scene_dir, const VlmPipeline& vlm,
+std::vector<std::string> WriteTasksStage(const SceneFolder& folder, const VlmPipeline& vlm,
                                          const TaskDiscoveryOptions& options, const fs::path& out_dir,
                                          RunProgress* progress) {
-  const SceneFolder folder = LoadSceneFolder(scene_dir);
   const nlohmann::json summary = DiscoverAndPlanTasks(vlm, folder, out_dir, options, [progress](const nlohmann::json& t) {
     if (progress)
       progress->Detail(fmt::format("task {} ({}): {}", t["folder"].get<std::string>(), t["name"].get<std::string>(),
