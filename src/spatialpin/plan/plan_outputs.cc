@@ -6,8 +6,8 @@
 
 #include "spatialpin/image/image_io.h"
 #include "spatialpin/mesh/glb_writer.h"
-#include "spatialpin/mesh/mesh_io.h"
 #include "spatialpin/models/backends/opencv_inpainter.h"
+#include "spatialpin/reason/geometric_answerer.h"
 #include "spatialpin/reason/scene_outputs.h"
 #include "spatialpin/render/rasterizer.h"
 #include "spatialpin/scene/json_read.h"
@@ -34,9 +34,11 @@ TriangleMesh ObjectFrameMesh(const SceneObject& o) { return o.mesh_world.Transfo
 SceneFolder LoadSceneFolder(const fs::path& dir) {
   SceneFolder f;
   f.dir = dir;
-  f.scene = ReadSceneJson(dir / "scene.json");
-  for (SceneObject& o : f.scene.objects)
-    if (o.ok && !o.mesh_path.empty()) o.mesh_world = ReadMesh(dir / o.mesh_path, MeshUnits::kMetres);
+  f.scene = ReadSceneFolder(dir);
+  // Planning needs every ok object's mesh, which ReadSceneFolder leaves out when its file is gone.
+  for (const SceneObject& o : f.scene.objects)
+    if (o.ok && !o.mesh_path.empty() && o.mesh_world.empty())
+      throw Error(fmt::format("{}: object {}'s mesh is missing or empty", (dir / o.mesh_path).string(), o.id));
   for (const fs::path& base : {fs::path(f.scene.frame_dir), dir / f.scene.frame_dir})
     for (const char* name : {"rgb.png", "rgb.jpg"})
       if (f.rgb.empty() && !f.scene.frame_dir.empty() && fs::exists(base / name)) {
