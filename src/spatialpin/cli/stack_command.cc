@@ -80,15 +80,9 @@ void RegisterStackCommand(CLI::App& app) {
     const SceneObject& target = *folder.scene.Find(a->onto);
     const StackCheck check = CheckStack(plan.placed, object.size_m, target.world_from_object, target.size_m);
     const std::filesystem::path out(a->out);
-    nlohmann::json j = StackToJson(plan, check, EndEffectorTrajectory(plan, trajectory, options.speed_m_s));
-    if (reasoned) {
-      j["policy"] = "vlm";
-      j["grasp_reasoning"] = {{"grip", reasoned->firm ? "firm" : "normal"},
-                              {"grasp_height_fraction", reasoned->grasp_height_fraction},
-                              {"drop_height_m", reasoned->drop_height_m},
-                              {"reasoning", reasoned->reasoning}};
-    }
-    WriteJsonFileAtomic(out / "stack.json", j);
+    WriteJsonFileAtomic(out / "stack.json",
+                        StackToJson(plan, check, EndEffectorTrajectory(plan, trajectory, options.speed_m_s),
+                                    reasoned ? &*reasoned : nullptr));
     const auto video = WriteTrajectoryOutputs(folder, trajectory, out, !a->no_video);
     if (reasoned)
       std::printf("stack: the VLM chose a %s grip at %.0f %% of the height and a %.1f cm drop: %s\n",

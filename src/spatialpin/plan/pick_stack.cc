@@ -129,25 +129,32 @@ std::vector<TimedPose> EndEffectorTrajectory(const StackPlan& plan, const Trajec
   return out;
 }
 
-nlohmann::json StackToJson(const StackPlan& plan, const StackCheck& check, const std::vector<TimedPose>& end_effector) {
+nlohmann::json StackToJson(const StackPlan& plan, const StackCheck& check, const std::vector<TimedPose>& end_effector,
+                           const GraspReply* reasoned) {
   nlohmann::json ee = nlohmann::json::array(), waypoints = nlohmann::json::array();
   for (const auto& p : plan.end_effector) waypoints.push_back(ToJson(p));
   for (const auto& s : end_effector) ee.push_back({{"t_s", s.t_s}, {"position_m", ToJson(s.world_from_object.translation)}});
-  return {{"schema", "spatialpin-stack/1"},
-          {"pick", plan.pick},
-          {"onto", plan.onto},
-          {"policy", "direct-3d"},
-          {"end_effector_waypoints_m", waypoints},
-          {"end_effector_names", {"approach", "grasp", "lift", "above_target", "release", "retreat"}},
-          {"end_effector_trajectory", ee},
-          {"placed", {{"position_m", ToJson(plan.placed.translation)},
-                      {"quaternion_wxyz", {plan.placed.rotation.w(), plan.placed.rotation.x(), plan.placed.rotation.y(),
-                                           plan.placed.rotation.z()}}}},
-          {"check", {{"success", check.success},
-                     {"com_over_top", check.com_over_top},
-                     {"resting_on_top", check.resting_on_top},
-                     {"height_gap_m", check.height_gap_m},
-                     {"com_margin_m", check.com_margin_m}}}};
+  nlohmann::json j = {{"schema", "spatialpin-stack/1"},
+                      {"pick", plan.pick},
+                      {"onto", plan.onto},
+                      {"policy", reasoned ? "vlm" : "direct-3d"},
+                      {"end_effector_waypoints_m", waypoints},
+                      {"end_effector_names", {"approach", "grasp", "lift", "above_target", "release", "retreat"}},
+                      {"end_effector_trajectory", ee},
+                      {"placed", {{"position_m", ToJson(plan.placed.translation)},
+                                  {"quaternion_wxyz", {plan.placed.rotation.w(), plan.placed.rotation.x(),
+                                                       plan.placed.rotation.y(), plan.placed.rotation.z()}}}},
+                      {"check", {{"success", check.success},
+                                 {"com_over_top", check.com_over_top},
+                                 {"resting_on_top", check.resting_on_top},
+                                 {"height_gap_m", check.height_gap_m},
+                                 {"com_margin_m", check.com_margin_m}}}};
+  if (reasoned)
+    j["grasp_reasoning"] = {{"grip", reasoned->firm ? "firm" : "normal"},
+                            {"grasp_height_fraction", reasoned->grasp_height_fraction},
+                            {"drop_height_m", reasoned->drop_height_m},
+                            {"reasoning", reasoned->reasoning}};
+  return j;
 }
 
 }  // namespace spatialpin

@@ -7,6 +7,7 @@
 
 #include "spatialpin/plan/trajectory.h"
 #include "spatialpin/plan/waypoints.h"
+#include "spatialpin/reason/task_replies.h"
 #include "spatialpin/scene/scene.h"
 
 namespace spatialpin {
@@ -52,6 +53,9 @@ StackCheck CheckStack(const Rigid3& placed, const Eigen::Vector3d& size, const R
 // carried from grasp to release), with approach and retreat added.
 std::vector<TimedPose> EndEffectorTrajectory(const StackPlan& plan, const Trajectory& carried, double speed_m_s);
 
-nlohmann::json StackToJson(const StackPlan& plan, const StackCheck& check, const std::vector<TimedPose>& end_effector);
+// "policy" is "direct-3d", or "vlm" with the model's "grasp_reasoning" when
+// `reasoned` (the grasp stage's reply the plan was made with) is given.
+nlohmann::json StackToJson(const StackPlan& plan, const StackCheck& check, const std::vector<TimedPose>& end_effector,
+                           const GraspReply* reasoned = nullptr);
 
 }  // namespace spatialpin
