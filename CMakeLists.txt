@@ -14,12 +14,13 @@ option(SPATIALPIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 include(cmake/Dependencies.cmake)
 
 # One archive per domain folder, linked along the domain DAG below, so that a
-# folder's tests build only what that folder stands on. `spatialpin` is all of
-# them. Tests sit beside the code as *_test.cc, one test binary per folder.
+# folder's tests build only what that folder stands on (TEST_DEPS: what its
+# tests need beyond that, e.g. synth frames). `spatialpin` is all of them.
+# Tests sit beside the code as *_test.cc, one test binary per folder.
 set(SP_SRC_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(SP_DOMAINS)
 function(sp_domain name)
-  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "DEPS;TEST_DEPS" ${ARGN})
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${SP_SRC_ROOT}/spatialpin/${name}/*.cc)
   list(FILTER sources EXCLUDE REGEX "_test\\.cc$")
   set(target sp_${name})
@@ -40,19 +41,34 @@ function(sp_domain name)
       target_link_libraries(${target} INTERFACE sp_${dep})
     endforeach()
   endif()
+  set(SP_TEST_DEPS_${name} ${ARG_TEST_DEPS} PARENT_SCOPE)
   set(SP_DOMAINS ${SP_DOMAINS} ${name} PARENT_SCOPE)
 endfunction()
 
+# Foundations.
 sp_domain(util)
 sp_domain(geometry DEPS util)
 sp_domain(image    DEPS util geometry)
-sp_domain(mesh     DEPS util geometry image)
-sp_domain(render   DEPS util geometry mesh image)
+sp_domain(mesh     DEPS util geometry TEST_DEPS render)
+sp_domain(render   DEPS util geometry mesh)
+# Model interfaces and every backend behind them.
 sp_domain(models   DEPS util geometry image mesh)
+# The scene: data model, frame and scene folders, stages 2-4.
 sp_domain(scene    DEPS util geometry image mesh render models)
-sp_domain(reason   DEPS util geometry scene)
-sp_domain(plan     DEPS util geometry mesh scene reason)
-sp_domain(eval     DEPS util geometry image mesh render models scene reason plan)
+# Synthetic scenes with exact ground truth, for every layer's tests.
+sp_domain(synth    DEPS util geometry image mesh render scene TEST_DEPS reason)
+# Prompts, parsers, context, answerers, comparison.
+sp_domain(reason   DEPS util geometry image mesh models scene TEST_DEPS synth)
+sp_domain(plan     DEPS util geometry image mesh render models scene reason)
+# One frame to a scene with the VLM, for every command, the server and batch.
+sp_domain(pipeline DEPS util geometry image mesh models scene reason plan TEST_DEPS synth)
+# Evaluation: benchmarks, metrics, importers of real datasets.
+sp_domain(eval     DEPS util geometry image mesh models scene synth reason pipeline)
+sp_domain(report   DEPS util image scene reason)
+sp_domain(run      DEPS util image scene reason plan pipeline report)
+sp_domain(serve    DEPS util mesh scene reason plan pipeline eval TEST_DEPS batch synth)
+sp_domain(batch    DEPS util models scene synth reason pipeline eval)
+sp_domain(bench    DEPS util geometry mesh render scene synth plan)
 
 # The VLM prompts, one text file per stage, compiled into sp_reason.
 include(cmake/EmbedResources.cmake)
@@ -90,6 +106,9 @@ if(SPATIALPIN_BUILD_TESTS)
         target_link_libraries(${domain}_test PRIVATE spatialpin)
       else()
         target_link_libraries(${domain}_test PRIVATE sp_${domain})
+        foreach(dep IN LISTS SP_TEST_DEPS_${domain})
+          target_link_libraries(${domain}_test PRIVATE sp_${dep})
+        endforeach()
       endif()
       target_link_libraries(${domain}_test PRIVATE GTest::gtest_main GTest::gmock)
       target_compile_definitions(${domain}_test PRIVATE

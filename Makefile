@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 DEMO_DIR ?= demo_out
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build cli demo test bench clean
 
 all: build
 
@@ -16,13 +16,17 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
-demo: build
+# The demo needs the command only, not the test suite.
+cli: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target spatialpin_cli
+
+demo: cli
 	@bash scripts/demo.sh $(BUILD_DIR)/spatialpin $(DEMO_DIR)
 
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
-bench: build
+bench: cli
 	@$(BUILD_DIR)/spatialpin bench
 
 clean:

@@ -7,8 +7,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "spatialpin/cli/scene_flags.h"
 #include "spatialpin/cli/commands.h"
-#include "spatialpin/cli/scene_pipeline.h"
+#include "spatialpin/pipeline/scene_pipeline.h"
 #include "spatialpin/reason/answer_parse.h"
 #include "spatialpin/reason/geometric_answerer.h"
 
@@ -61,7 +62,7 @@ void RegisterAskCommand(CLI::App& app) {
   cmd->callback([a, cmd] {
     const bool use_vlm = a->answerer == "vlm";
     a->flags.vlm = a->flags.vlm || use_vlm;
-    const ScenePipeline pipeline(a->flags, *cmd);
+    const ScenePipeline pipeline(ToPipelineOptions(a->flags, *cmd));
     const SceneResult result = pipeline.LoadOrReconstruct(a->input);
     nlohmann::json records = nlohmann::json::array();
     for (const std::string& q : a->questions) {

@@ -12,12 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "spatialpin/cli/scene_flags.h"
 #include "spatialpin/cli/commands.h"
-#include "spatialpin/cli/output_dir.h"
-#include "spatialpin/cli/scene_pipeline.h"
-#include "spatialpin/eval/batch/batch_manifest.h"
-#include "spatialpin/eval/batch/batch_runner.h"
-#include "spatialpin/eval/batch/token_bucket.h"
+#include "spatialpin/util/output_dir.h"
+#include "spatialpin/pipeline/scene_pipeline.h"
+#include "spatialpin/batch/batch_manifest.h"
+#include "spatialpin/batch/batch_runner.h"
+#include "spatialpin/util/token_bucket.h"
 #include "spatialpin/util/error.h"
 #include "spatialpin/util/parallel.h"
 
@@ -81,20 +82,16 @@ void RegisterBatchCommand(CLI::App& app) {
     if (a->vlm_rps > 0 && !a->scene.vlm) throw Error("--vlm-rps limits the VLM's requests: give it with --vlm");
     const auto items = batch::SelectShard(batch::ReadBatchManifest(a->manifest, a->questions), shard);
     if (cmd->count("--threads") == 0) a->scene.opt.templates.threads = std::max(1, DefaultThreads() / a->jobs);
-    ScenePipeline pipeline(a->scene, *cmd);  // bad backend names fail before anything is written
-    std::unique_ptr<batch::TokenBucket> bucket;
+    ScenePipeline pipeline(ToPipelineOptions(a->scene, *cmd));  // bad backend names fail before anything is written
+    std::unique_ptr<TokenBucket> bucket;
     if (a->vlm_rps > 0) {
-      bucket = std::make_unique<batch::TokenBucket>(a->vlm_rps);
+      bucket = std::make_unique<TokenBucket>(a->vlm_rps);
       pipeline.LimitVlmRate(*bucket);
     }
 
     batch::BatchOptions options;
     options.jobs = a->jobs;
-    options.build_scene = [&pipeline](const fs::path& frame_dir, const fs::path& dir) {
-      SceneResult result = pipeline.Reconstruct(frame_dir);
-      WriteSceneResult(result, dir);
-      return std::move(result.scene);
-    };
+    options.pipeline = &pipeline;
     if (shard.count > 1) options.summary_name = fmt::format("summary.shard-{}-of-{}.jsonl", shard.index, shard.count);
     options.on_frame = [](const batch::FrameResult& r, int done, int total) {
       std::fprintf(stderr, "[%d/%d] %s %s\n", done, total, r.name.c_str(), Describe(r).c_str());

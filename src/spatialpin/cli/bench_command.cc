@@ -8,8 +8,8 @@
 #include <fmt/format.h>
 
 #include "spatialpin/cli/commands.h"
-#include "spatialpin/eval/bench/bench_registry.h"
-#include "spatialpin/eval/bench/stages.h"
+#include "spatialpin/bench/bench_registry.h"
+#include "spatialpin/bench/stages.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::cli {

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/util/file_bytes.h"
 
 namespace spatialpin::testing {
 

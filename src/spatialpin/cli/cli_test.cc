@@ -18,7 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "spatialpin/models/kserve_fake_test.h"  // last: httplib
+#include "spatialpin/models/backends/kserve_fake_test.h"  // last: httplib
 
 namespace {
 

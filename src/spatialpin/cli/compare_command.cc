@@ -9,16 +9,17 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "spatialpin/cli/scene_flags.h"
 #include "spatialpin/cli/commands.h"
-#include "spatialpin/cli/output_dir.h"
-#include "spatialpin/cli/scene_pipeline.h"
+#include "spatialpin/util/output_dir.h"
+#include "spatialpin/pipeline/scene_pipeline.h"
 #include "spatialpin/geometry/world_frame.h"
-#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/util/file_bytes.h"
 #include "spatialpin/reason/change_answers.h"
 #include "spatialpin/reason/object_association.h"
 #include "spatialpin/reason/scene_compare.h"
-#include "spatialpin/reason/scene_outputs.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/scene/scene_folder.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::cli {
@@ -67,7 +68,7 @@ void RegisterCompareCommand(CLI::App& app) {
   cmd->add_flag("--force", args->force, "Write into a non-empty output folder");
   cmd->add_flag("--json", args->json, "Print the change and the answers as JSON");
   cmd->callback([args, cmd] {
-    const ScenePipeline pipeline(args->flags, *cmd);
+    const ScenePipeline pipeline(ToPipelineOptions(args->flags, *cmd));
     const std::filesystem::path out = args->out;
     if (!out.empty()) {
       PrepareOutputDir(out, "change.json", args->force, args->a);

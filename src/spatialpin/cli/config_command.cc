@@ -7,10 +7,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "spatialpin/cli/scene_flags.h"
 #include "spatialpin/cli/commands.h"
-#include "spatialpin/cli/scene_pipeline.h"
-#include "spatialpin/eval/run/mask_secrets.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/pipeline/scene_pipeline.h"
+#include "spatialpin/run/mask_secrets.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::cli {
@@ -52,7 +53,7 @@ void RegisterConfigCommand(CLI::App& app) {
     // The VLM is described, not built: printing needs no server and no key.
     SceneFlags flags = a->scene;
     flags.vlm = false;
-    const ScenePipeline pipeline(flags, *cmd);
+    const ScenePipeline pipeline(ToPipelineOptions(flags, *cmd));
     nlohmann::json doc{{"models", pipeline.Describe()}, {"vlm", VlmSection(a->scene)}};
     if (!a->scene.config.empty())
       doc["config_file"] = {{"path", a->scene.config}, {"contents", ReadJsonFile(a->scene.config)}};

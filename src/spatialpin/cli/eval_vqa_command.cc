@@ -6,9 +6,10 @@
 
 #include <fmt/format.h>
 
+#include "spatialpin/cli/scene_flags.h"
 #include "spatialpin/cli/commands.h"
-#include "spatialpin/cli/output_dir.h"
-#include "spatialpin/cli/scene_pipeline.h"
+#include "spatialpin/util/output_dir.h"
+#include "spatialpin/pipeline/scene_pipeline.h"
 #include "spatialpin/eval/vqa/vqa_runner.h"
 #include "spatialpin/util/error.h"
 
@@ -45,7 +46,7 @@ void RegisterEvalVqaCommand(CLI::App& eval) {
     if (questions.empty()) throw Error(a->bench + ": the benchmark holds no questions");
     const bool use_vlm = a->answerer == "vlm";
     a->flags.vlm = a->flags.vlm || use_vlm;
-    const ScenePipeline pipeline(a->flags, *cmd);
+    const ScenePipeline pipeline(ToPipelineOptions(a->flags, *cmd));
     PrepareOutputDir(a->out, "summary.json", a->force, a->bench);
     // Each frame's VLM conversation, kept for its questions.
     struct Conversation {

@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "spatialpin/cli/commands.h"
-#include "spatialpin/eval/batch/training_export.h"
+#include "spatialpin/batch/training_export.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::cli {

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "spatialpin/cli/commands.h"
-#include "spatialpin/cli/output_dir.h"
+#include "spatialpin/util/output_dir.h"
 #include "spatialpin/eval/real/real_qa.h"
 #include "spatialpin/eval/real/sunrgbd_import.h"
 #include "spatialpin/eval/real/ycbv_import.h"

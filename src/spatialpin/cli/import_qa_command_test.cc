@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "spatialpin/cli/cli_run_test.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/temp_dir_test.h"
 
 namespace spatialpin::cli {

@@ -7,12 +7,13 @@
 #include <fmt/format.h>
 
 #include "spatialpin/cli/commands.h"
-#include "spatialpin/cli/output_dir.h"
+#include "spatialpin/util/output_dir.h"
+#include "spatialpin/plan/plan_task.h"
 #include "spatialpin/plan/motion_plan.h"
 #include "spatialpin/plan/plan_outputs.h"
 #include "spatialpin/plan/trajectory.h"
 #include "spatialpin/plan/waypoints.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/json_file.h"
 
 namespace spatialpin::cli {
 
@@ -36,12 +37,11 @@ void RegisterPlanCommand(CLI::App& app) {
   cmd->add_flag("--force", a->force, "Write into a non-empty output folder");
   cmd->callback([a] {
     const SceneFolder folder = LoadSceneFolder(a->scene);
-    MotionPlan plan = ReadMotionPlan(a->plan);
-    ValidateMotionPlan(plan, folder.scene, a->object, a->plan);
-    const auto waypoints = PlanWaypoints(plan, folder.scene);
     TrajectoryOptions options;
     options.seed = a->seed;
-    const Trajectory trajectory = PlanTrajectory(folder.scene, plan.manipulating_object, waypoints, options);
+    const PlannedTask task = PlanTask(ReadMotionPlan(a->plan), folder.scene, a->object, a->plan, options);
+    const MotionPlan& plan = task.plan;
+    const Trajectory& trajectory = task.trajectory;
     PrepareOutputDir(a->out, "trajectory.json", a->force, a->scene);
     const std::filesystem::path out(a->out);
     WriteJsonFileAtomic(out / "plan.json", MotionPlanToJson(plan));

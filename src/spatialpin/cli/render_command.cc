@@ -23,6 +23,7 @@
 #include "spatialpin/mesh/mesh_io.h"
 #include "spatialpin/render/rasterizer.h"
 #include "spatialpin/scene/frame.h"
+#include "spatialpin/scene/scene_folder.h"
 #include "spatialpin/scene/scene_json.h"
 #include "spatialpin/util/error.h"
 
@@ -51,21 +52,19 @@ struct PosedScene {
   std::vector<PosedObject> objects;
 };
 
-// scene.json: each ok object's placed world-frame mesh, seen through
-// camera_from_world.
-PosedScene FromSceneJson(const fs::path& path) {
-  const Scene scene = ReadSceneJson(path);
+// A scene folder (or its scene.json): each ok object's placed world-frame
+// mesh, seen through camera_from_world.
+PosedScene FromSceneFolder(const fs::path& path) {
+  const Scene scene = LoadSceneFolder(fs::is_directory(path) ? path : path.parent_path()).scene;
   const Sim3 camera_from_world(scene.world_from_camera.Inverse());
   PosedScene posed{scene.camera, {}};
   for (const SceneObject& o : scene.objects) {
     PosedObject p{o.id, o.name};
-    if (!o.ok) {
-      p.status = "failed";
-    } else {
-      if (o.mesh_path.empty())
-        throw Error(fmt::format("{}: object {} is ok but names no mesh path", path.string(), o.id));
-      p.mesh = ReadMesh(path.parent_path() / o.mesh_path, MeshUnits::kMetres);
+    if (o.ok) {
+      p.mesh = o.mesh_world;
       p.camera_from_mesh = camera_from_world;
+    } else {
+      p.status = "failed";
     }
     posed.objects.push_back(std::move(p));
   }
@@ -192,7 +191,7 @@ void CheckOutputPath(const fs::path& out, const fs::path& frame_dir) {
 void RunRender(const RenderArgs& a) {
   const Frame frame = LoadFrame(a.frame);
   CheckOutputPath(a.out, frame.dir);
-  PosedScene posed = a.scene.empty() ? FromGroundTruth(a.gt, frame) : FromSceneJson(a.scene);
+  PosedScene posed = a.scene.empty() ? FromGroundTruth(a.gt, frame) : FromSceneFolder(a.scene);
   // Overlaid in its id colour, a render stands apart from the image it
   // covers; in the object's own colours a misplacement would hardly show.
   if (a.layer == "overlay")
@@ -249,7 +248,7 @@ void RegisterRenderCommand(CLI::App& app) {
                 "image (or a raw layer) and each object's mask IoU");
   cmd->add_option("frame", a->frame, "Frame folder (rgb, camera.json, masks/, masks_amodal/, meshes/)")->required();
   CLI::Option_group* pose = cmd->add_option_group("pose", "Where the poses come from (exactly one)");
-  pose->add_option("--scene", a->scene, "A reconstruction's scene.json (its placed meshes sit beside it)");
+  pose->add_option("--scene", a->scene, "A reconstruction: its scene folder or the folder's scene.json");
   pose->add_option("--gt", a->gt, "Ground truth gt.json (poses the frame's meshes/obj_<id>.ply)");
   pose->require_option(1);
   cmd->add_option("-o,--out", a->out, "Output PNG")->required();

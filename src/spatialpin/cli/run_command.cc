@@ -7,56 +7,14 @@
 #include <string>
 #include <vector>
 
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
-
 #include "spatialpin/cli/commands.h"
-#include "spatialpin/cli/output_dir.h"
-#include "spatialpin/cli/scene_pipeline.h"
-#include "spatialpin/eval/report/run_report.h"
-#include "spatialpin/eval/run/run_input.h"
-#include "spatialpin/eval/run/run_stages.h"
-#include "spatialpin/eval/run/stage_runner.h"
-#include "spatialpin/eval/run/tasks_stage.h"
-#include "spatialpin/plan/plan_outputs.h"
-#include "spatialpin/scene/json_read.h"
-#include "spatialpin/util/error.h"
+#include "spatialpin/cli/scene_flags.h"
+#include "spatialpin/pipeline/scene_pipeline.h"
+#include "spatialpin/run/run_job.h"
 
 namespace spatialpin::cli {
-namespace {
 
 namespace fs = std::filesystem;
-
-// Stage numbers are fixed, so folder names stay put when optional stages are left out.
-enum StageNumber { kInput = 0, kScene = 1, kContext = 2, kAnswers = 3, kPlan = 4, kTasks = 5, kReport = 6 };
-
-std::string BackendText(const nlohmann::json& describe) {
-  std::string s;
-  for (const auto& [key, value] : describe.items())
-    if (key != "seed") s += (s.empty() ? "" : " ") + key + "=" + (value.is_string() ? value.get<std::string>() : value.dump());
-  return s;
-}
-
-// What else changes the scene besides the backends and the frame.
-nlohmann::json SceneParameters(const SceneFlags& f, const ScenePipeline& pipeline) {
-  const auto& t = f.opt.templates;
-  return {{"backends", pipeline.Describe()},
-          {"shot_angle", f.shot_angle},
-          {"depth_lift", f.depth_lift},
-          {"one_step", f.one_step},
-          {"icosphere_level", t.icosphere_level},
-          {"template_weights", {t.weights.alpha, t.weights.beta, t.weights.gamma}},
-          {"model_card", f.model_card},
-          {"vlm_model", f.vlm ? f.vlm_options.model : ""},
-          {"vlm_replay", f.vlm ? f.vlm_options.replay_dir : ""}};
-}
-
-bool Inside(const fs::path& path, const fs::path& folder) {
-  const fs::path rel = fs::weakly_canonical(path).lexically_relative(fs::weakly_canonical(folder));
-  return !rel.empty() && *rel.begin() != "..";
-}
-
-}  // namespace
 
 void RegisterRunCommand(CLI::App& app) {
   struct Args {
@@ -98,97 +56,27 @@ void RegisterRunCommand(CLI::App& app) {
   cmd->callback([a, cmd] {
     if (!a->depth.empty()) a->scene.depth = "sensor";
     a->scene.vlm = a->scene.vlm || a->tasks;
-    const ScenePipeline pipeline(a->scene, *cmd);  // bad backend names fail before anything is written
-    RunInput input{fs::absolute(a->input), {}, {}};
-    if (!a->depth.empty()) input.depth = fs::absolute(a->depth);
-    if (!a->camera.empty()) input.camera = fs::absolute(a->camera);
-    const std::vector<fs::path> input_files = RunInputFiles(input);
-    if (!a->plan.empty() && !fs::is_regular_file(a->plan)) throw Error(fmt::format("{}: no such plan file", a->plan));
-    const fs::path out = fs::absolute(a->out);
-    if (fs::exists(out) && Inside(input.source, out))
-      throw Error(fmt::format("{}: the input is inside the output folder {}; choose another -o", a->input, a->out));
-    PrepareOutputDir(out, "run.json", a->force, fs::is_directory(input.source) ? input.source : fs::path());
-
-    const fs::path frame_dir = StageDir(out, kInput, "input") / "frame";
-    const fs::path scene_dir = StageDir(out, kScene, "scene");
-    std::vector<StageDef> stages;
-    stages.push_back({kInput, "input", input_files, {{"source", input.source.string()}}, "frame folder",
-                      [input](const StageContext& ctx) {
-                        WriteRunInputFrame(input, ctx.dir / "frame");
-                        return FilesUnder(ctx.dir);
-                      }});
-    std::vector<fs::path> scene_inputs{frame_dir};
-    if (!a->scene.config.empty()) scene_inputs.push_back(fs::absolute(a->scene.config));
-    stages.push_back({kScene, "scene", scene_inputs, SceneParameters(a->scene, pipeline),
-                      BackendText(pipeline.Describe()), [&pipeline, frame_dir](const StageContext& ctx) {
-                        SceneResult result = pipeline.Reconstruct(frame_dir, [&ctx](const std::string& what) {
-                          if (ctx.progress) ctx.progress->Detail(what);
-                        });
-                        WriteSceneResult(result, ctx.dir);
-                        return FilesUnder(ctx.dir);
-                      }});
-    stages.push_back({kContext, "context", {scene_dir}, nlohmann::json::object(), "spatial-context text",
-                      [scene_dir](const StageContext& ctx) { return WriteContextStage(scene_dir, ctx.dir); }});
-    if (!a->questions.empty()) {
-      const std::string vlm = pipeline.vlm() ? pipeline.vlm()->Name() : "";
-      stages.push_back({kAnswers, "answers", {scene_dir}, {{"questions", a->questions}, {"vlm", vlm}},
-                        vlm.empty() ? "geometric" : "geometric, vlm " + vlm,
-                        [a, &pipeline, scene_dir](const StageContext& ctx) {
-                          VlmAsk ask;
-                          std::shared_ptr<VlmPipeline> conversation;
-                          if (pipeline.vlm()) {
-                            // A new conversation on the saved scene: its context stage, then the questions.
-                            conversation = pipeline.LoadOrReconstruct(scene_dir).conversation;
-                            ask = [conversation](const std::string& q) { return conversation->Ask(q); };
-                          }
-                          return WriteAnswersStage(scene_dir, a->questions, ask, ctx.dir, ctx.progress);
-                        }});
-    }
-    if (!a->plan.empty()) {
-      PlanStageOptions plan{fs::absolute(a->plan), a->object, a->plan_seed, !a->no_video};
-      stages.push_back({kPlan, "plan", {scene_dir, plan.plan_file},
-                        {{"object", a->object}, {"seed", a->plan_seed}, {"video", !a->no_video}},
-                        "waypoints, RRT* (OMPL), spline smoothing", [plan, scene_dir](const StageContext& ctx) {
-                          return WritePlanStage(scene_dir, plan, ctx.dir, ctx.progress);
-                        }});
-    }
-    if (a->tasks) {
-      TaskDiscoveryOptions options;
-      options.trajectory.seed = a->plan_seed;
-      options.video = !a->no_video;
-      stages.push_back({kTasks, "tasks", {scene_dir}, {{"seed", a->plan_seed}, {"video", !a->no_video}},
-                        "vlm " + pipeline.vlm()->Name() + "; waypoints, RRT* (OMPL), spline smoothing",
-                        [&pipeline, options, scene_dir](const StageContext& ctx) {
-                          // A new conversation on the saved scene: its context stage, then the task stages.
-                          const SceneFolder folder = LoadSceneFolder(scene_dir);
-                          const auto conversation = pipeline.ContextConversation(folder.scene, folder.rgb,
-                                                                                 scene_dir.string());
-                          return WriteTasksStage(folder, *conversation, options, ctx.dir, ctx.progress);
-                        }});
-    }
-    std::vector<fs::path> report_inputs;
-    std::vector<ReportStage> report_stages;
-    for (const StageDef& s : stages) {
-      report_inputs.push_back(StageDir(out, s.number, s.name));
-      report_stages.push_back({s.name, StageDir(out, s.number, s.name)});
-    }
-    report_stages.push_back({"report", StageDir(out, kReport, "report")});
-    stages.push_back({kReport, "report", report_inputs, nlohmann::json::object(), "html",
-                      [out, report_stages](const StageContext&) {
-                        WriteRunReport(out, report_stages);
-                        return std::vector<std::string>{"../report.html"};
-                      }});
-
-    nlohmann::json run{{"schema", "spatialpin-run/1"}, {"input", input.source.string()}, {"stages", nlohmann::json::array()}};
-    for (const StageDef& s : stages) run["stages"].push_back(StageDir(out, s.number, s.name).filename().string());
-    WriteJsonFileAtomic(out / "run.json", run);
-
+    const PipelineOptions pipeline_options = ToPipelineOptions(a->scene, *cmd);
+    const ScenePipeline pipeline(pipeline_options);  // bad backend names fail before anything is written
+    RunJobOptions job;
+    job.input = {fs::absolute(a->input), {}, {}};
+    if (!a->depth.empty()) job.input.depth = fs::absolute(a->depth);
+    if (!a->camera.empty()) job.input.camera = fs::absolute(a->camera);
+    job.out = a->out;
+    job.questions = a->questions;
+    if (!a->plan.empty()) job.plan_file = a->plan;
+    job.object = a->object;
+    job.plan_seed = a->plan_seed;
+    job.tasks = a->tasks;
+    job.video = !a->no_video;
+    job.from = a->from;
+    job.force = a->force;
     RunProgress progress(stderr, !a->plain && RunProgress::IsTerminal(stderr));
-    const auto outcomes = RunStages(out, stages, RunOptions{a->from, &progress});
+    const auto outcomes = RunJob(pipeline, pipeline_options, job, &progress);
     int ran = 0;
     for (const StageOutcome& o : outcomes) ran += !o.skipped;
     std::printf("run: %d of %zu stages ran, %zu skipped as unchanged\n", ran, outcomes.size(), outcomes.size() - ran);
-    std::printf("report: %s\n", (out / "report.html").c_str());
+    std::printf("report: %s\n", (fs::absolute(job.out) / "report.html").c_str());
   });
 }
 

@@ -19,8 +19,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "spatialpin/cli/cli_run_test.h"
-#include "spatialpin/eval/report/html_check_test.h"
-#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/report/html_check_test.h"
+#include "spatialpin/util/file_bytes.h"
 
 namespace {
 

@@ -10,12 +10,12 @@
 #include <nlohmann/json.hpp>
 
 #include "spatialpin/cli/cli_run_test.h"
-#include "spatialpin/eval/report/html_check_test.h"
-#include "spatialpin/image/file_bytes.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/report/html_check_test.h"
+#include "spatialpin/util/file_bytes.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/temp_dir_test.h"
 
-#include "spatialpin/models/fake_openai_server_test.h"  // last: httplib
+#include "spatialpin/models/backends/fake_openai_server_test.h"  // last: httplib
 
 namespace spatialpin {
 namespace {

@@ -4,9 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "spatialpin/cli/scene_flags.h"
 #include "spatialpin/cli/commands.h"
-#include "spatialpin/cli/output_dir.h"
-#include "spatialpin/cli/scene_pipeline.h"
+#include "spatialpin/util/output_dir.h"
+#include "spatialpin/pipeline/scene_pipeline.h"
 #include "spatialpin/scene/scene_json.h"
 
 namespace spatialpin::cli {
@@ -26,7 +27,7 @@ void RegisterSceneCommand(CLI::App& app) {
   cmd->add_flag("--force", a->force, "Write into a non-empty output folder");
   cmd->add_flag("--json", a->json, "Print the scene as JSON");
   cmd->callback([a, cmd] {
-    const ScenePipeline pipeline(a->flags, *cmd);
+    const ScenePipeline pipeline(ToPipelineOptions(a->flags, *cmd));
     SceneResult result = pipeline.Reconstruct(a->frame);
     PrepareOutputDir(a->out, "scene.json", a->force, a->frame);
     WriteSceneResult(result, a->out);

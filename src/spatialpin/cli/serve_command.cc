@@ -11,9 +11,10 @@
 #include <string>
 #include <thread>
 
+#include "spatialpin/cli/scene_flags.h"
 #include "spatialpin/cli/commands.h"
-#include "spatialpin/cli/scene_pipeline.h"
-#include "spatialpin/eval/serve/spatial_server.h"
+#include "spatialpin/pipeline/scene_pipeline.h"
+#include "spatialpin/serve/spatial_server.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::cli {
@@ -56,17 +57,14 @@ void RegisterServeCommand(CLI::App& app) {
   cmd->add_option("--write-timeout", a->write_timeout_s, "Seconds a socket write may take")->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "No access log on stderr");
   cmd->callback([a, cmd] {
-    const ScenePipeline pipeline(a->scene, *cmd);  // bad backend names fail before the port opens
+    const ScenePipeline pipeline(ToPipelineOptions(a->scene, *cmd));  // bad backend names fail before the port opens
     serve::ServerOptions options;
     options.max_request_bytes = static_cast<size_t>(a->max_request_mb * 1024 * 1024);
     options.read_timeout_s = a->read_timeout_s;
     options.write_timeout_s = a->write_timeout_s;
     options.threads = a->threads;
     options.max_scenes = a->max_scenes;
-    options.scene_flow = [&pipeline](const std::filesystem::path& frame_dir) {
-      SceneResult r = pipeline.Reconstruct(frame_dir);
-      return serve::ServedScene{std::move(r.scene), r.conversation ? r.conversation->Context() : ""};
-    };
+    options.pipeline = &pipeline;
     if (!a->quiet) options.access_log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
 
     // SIGINT / SIGTERM are taken by one thread that stops the server (a

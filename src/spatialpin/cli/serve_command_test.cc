@@ -14,7 +14,7 @@
 #include <string>
 
 #include "spatialpin/cli/cli_run_test.h"
-#include "spatialpin/models/fake_openai_server_test.h"  // last: httplib
+#include "spatialpin/models/backends/fake_openai_server_test.h"  // last: httplib
 #include "spatialpin/util/temp_dir_test.h"
 
 namespace spatialpin::testing {

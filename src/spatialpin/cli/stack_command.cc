@@ -9,13 +9,14 @@
 
 #include <fmt/format.h>
 
+#include "spatialpin/cli/scene_flags.h"
 #include "spatialpin/cli/commands.h"
-#include "spatialpin/cli/output_dir.h"
-#include "spatialpin/cli/planning_scene.h"
+#include "spatialpin/util/output_dir.h"
+#include "spatialpin/pipeline/planning_scene.h"
 #include "spatialpin/plan/pick_stack.h"
 #include "spatialpin/plan/plan_outputs.h"
 #include "spatialpin/plan/trajectory.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::cli {
@@ -57,7 +58,7 @@ void RegisterStackCommand(CLI::App& app) {
     if (use_vlm && (drop->count() > 0 || grasp->count() > 0))
       throw Error("stack: --policy vlm chooses the grasp and drop heights; leave out --grasp-fraction and --drop-height-cm");
     a->flags.vlm = a->flags.vlm || use_vlm;
-    const ScenePipeline pipeline(a->flags, *cmd);
+    const ScenePipeline pipeline(ToPipelineOptions(a->flags, *cmd));
     PrepareOutputDir(a->out, "stack.json", a->force, a->input);
     const PlanningScene planning = LoadPlanningScene(pipeline, a->input, a->out);
     const SceneFolder& folder = planning.folder;

@@ -2,8 +2,8 @@
 #include <memory>
 
 #include "spatialpin/cli/commands.h"
-#include "spatialpin/eval/synth/synth_dataset.h"
-#include "spatialpin/eval/synth/synth_pairs.h"
+#include "spatialpin/synth/synth_dataset.h"
+#include "spatialpin/synth/synth_pairs.h"
 
 namespace spatialpin::cli {
 

@@ -10,11 +10,12 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "spatialpin/cli/scene_flags.h"
 #include "spatialpin/cli/commands.h"
-#include "spatialpin/cli/output_dir.h"
-#include "spatialpin/cli/planning_scene.h"
+#include "spatialpin/util/output_dir.h"
+#include "spatialpin/pipeline/planning_scene.h"
 #include "spatialpin/plan/task_discovery.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::cli {
@@ -44,7 +45,7 @@ void RegisterTasksCommand(CLI::App& app) {
   AddSceneFlags(cmd, &a->flags);
   cmd->callback([a, cmd] {
     a->flags.vlm = true;
-    const ScenePipeline pipeline(a->flags, *cmd);
+    const ScenePipeline pipeline(ToPipelineOptions(a->flags, *cmd));
     PrepareOutputDir(a->out, "tasks.json", a->force, a->input);
     const fs::path out(a->out);
     const PlanningScene planning = LoadPlanningScene(pipeline, a->input, out);

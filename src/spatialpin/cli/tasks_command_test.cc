@@ -12,10 +12,10 @@
 #include "spatialpin/cli/cli_run_test.h"
 #include "spatialpin/plan/motion_plan.h"
 #include "spatialpin/reason/prompt_library.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/temp_dir_test.h"
 
-#include "spatialpin/models/fake_openai_server_test.h"  // last: httplib
+#include "spatialpin/models/backends/fake_openai_server_test.h"  // last: httplib
 
 namespace spatialpin {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "spatialpin/cli/cli_run_test.h"
 #include "spatialpin/util/temp_dir_test.h"
-#include "spatialpin/models/fake_openai_server_test.h"  // last: httplib
+#include "spatialpin/models/backends/fake_openai_server_test.h"  // last: httplib
 
 namespace spatialpin {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "spatialpin/models/vlm_factory.h"
+#include "spatialpin/models/registry.h"
 
 namespace spatialpin::cli {
 

@@ -1,3 +1,4 @@
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/image/camera_json.h"
 
 #include <cmath>
@@ -7,7 +8,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/util/file_bytes.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
@@ -55,12 +56,7 @@ Eigen::Matrix3d ParseK(const json& v, const std::string& file) {
 
 CameraFile ReadCameraJson(const std::filesystem::path& path) {
   const std::string file = path.string();
-  json j;
-  try {
-    j = json::parse(ReadFileBytes(path));
-  } catch (const json::parse_error& e) {
-    throw Error(fmt::format("{}: not valid JSON: {}", file, e.what()));
-  }
+  const json j = ReadJsonFile(path);
   if (!j.is_object()) throw Error(fmt::format("{}: must hold a JSON object", file));
   const int width = PositiveInt(j, "width", file);
   const int height = PositiveInt(j, "height", file);

@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <tiny_gltf.h>  // Debian's tinygltf is a compiled library: no implementation macros here
 
-#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/util/file_bytes.h"
 #include "spatialpin/mesh/mesh_io.h"
 #include "spatialpin/util/error.h"
 
@@ -179,6 +179,10 @@ void WriteGlb(const std::filesystem::path& path, const GlbScene& scene) {
   if (!writer.WriteGltfSceneToStream(&model, stream, /*prettyPrint=*/false, /*writeBinary=*/true))
     throw Error(fmt::format("{}: tinygltf could not serialise the scene", file));
   WriteFileAtomic(path, stream.str());
+}
+
+Sim3 GltfFromWorld() {
+  return Sim3(1.0, Eigen::Quaterniond(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX())), Eigen::Vector3d::Zero());
 }
 
 }  // namespace spatialpin

@@ -47,4 +47,7 @@ struct GlbScene {
 // mismatched counts, times that are not increasing, or an unknown node.
 void WriteGlb(const std::filesystem::path& path, const GlbScene& scene);
 
+// The rotation taking our z-up world to glTF's y-up frame: (x, y, z) -> (x, z, -y).
+Sim3 GltfFromWorld();
+
 }  // namespace spatialpin

@@ -12,7 +12,7 @@
 #include <assimp/scene.h>
 #include <fmt/format.h>
 
-#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/util/file_bytes.h"
 #include "spatialpin/mesh/ply_reader.h"
 #include "spatialpin/util/error.h"
 

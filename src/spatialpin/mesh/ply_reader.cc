@@ -14,7 +14,7 @@
 
 #include <fmt/format.h>
 
-#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/util/file_bytes.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {

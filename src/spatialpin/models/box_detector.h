@@ -6,7 +6,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "spatialpin/models/depth_estimator.h"  // ModelOptions
+#include "spatialpin/models/model_options.h"
 #include "spatialpin/models/segmenter.h"
 
 namespace spatialpin {
@@ -18,6 +18,9 @@ struct Detection {
 
 // Open-vocabulary detection (OWL-ViT, Grounding DINO style): boxes for a
 // text description.
+// Thread safety: every method is const and may be called from several
+// threads at once on one instance (serve and batch share one per process);
+// an implementation that holds mutable state guards it itself.
 class BoxDetector {
  public:
   virtual ~BoxDetector() = default;
@@ -26,11 +29,6 @@ class BoxDetector {
   virtual std::vector<Detection> Detect(const cv::Mat& bgr, const std::string& text) const = 0;
 };
 
-// `spec` is kserve:URL#MODEL (a detector taking the image and a BYTES text
-// input; README "Perception backends" has the tensor contract). The card
-// (options.card_path) is optional: without one the input size comes from the
-// server's metadata and boxes are xyxy in model-input pixels.
-std::unique_ptr<BoxDetector> MakeBoxDetector(const std::string& spec, const ModelOptions& options = {});
 
 // Text prompts for a box-prompted segmenter: the prompt's description goes to
 // the detector, its best box to the segmenter (a given box is replaced, so

@@ -6,11 +6,14 @@
 #include <opencv2/core.hpp>
 
 #include "spatialpin/geometry/camera.h"
-#include "spatialpin/models/kserve_client.h"
+#include "spatialpin/models/model_options.h"
 
 namespace spatialpin {
 
 // Metric depth for one image, from whichever backend the user chose.
+// Thread safety: every method is const and may be called from several
+// threads at once on one instance (serve and batch share one per process);
+// an implementation that holds mutable state guards it itself.
 class DepthEstimator {
  public:
   virtual ~DepthEstimator() = default;
@@ -22,19 +25,5 @@ class DepthEstimator {
   virtual cv::Mat Estimate(const cv::Mat& bgr, const cv::Mat& sensor_depth_m, const PinholeCamera* camera) const = 0;
 };
 
-// How a model backend is reached, beyond its spec.
-struct ModelOptions {
-  // An ONNX model's card is this when given, else the file beside the model
-  // (CardPathFor); a KServe model's card is this when given, else its input
-  // size comes from the server's metadata with the default output (metric
-  // depth in metres, or vertical FOV in degrees).
-  std::string card_path;
-  KServeOptions kserve;  // timeouts and retries for kserve: specs
-};
-
-// `spec` is sensor | onnx:PATH | kserve:URL#MODEL. Model backends load (ONNX)
-// or query the server's metadata (KServe) here, so a bad model or a server
-// that is down fails before any image is processed.
-std::unique_ptr<DepthEstimator> MakeDepthEstimator(const std::string& spec, const ModelOptions& options = {});
 
 }  // namespace spatialpin

@@ -5,11 +5,14 @@
 
 #include <opencv2/core.hpp>
 
-#include "spatialpin/models/depth_estimator.h"  // ModelOptions
+#include "spatialpin/models/model_options.h"
 
 namespace spatialpin {
 
 // Fills the masked pixels of an image from the rest of it.
+// Thread safety: every method is const and may be called from several
+// threads at once on one instance (serve and batch share one per process);
+// an implementation that holds mutable state guards it itself.
 class Inpainter {
  public:
   virtual ~Inpainter() = default;
@@ -19,8 +22,5 @@ class Inpainter {
   virtual cv::Mat Inpaint(const cv::Mat& bgr, const cv::Mat& mask) const = 0;
 };
 
-// `spec` is telea | ns (navier-stokes) | onnx:MODEL.onnx | onnx:CARD.json |
-// kserve:URL#MODEL (a LaMa-style image + mask -> image model).
-std::unique_ptr<Inpainter> MakeInpainter(const std::string& spec, const ModelOptions& options = {});
 
 }  // namespace spatialpin

@@ -8,7 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "spatialpin/geometry/camera.h"
-#include "spatialpin/models/depth_estimator.h"  // ModelOptions
+#include "spatialpin/models/model_options.h"
 
 namespace spatialpin {
 
@@ -20,6 +20,9 @@ struct IntrinsicsInput {
 };
 
 // The camera of one image, from whichever backend the user chose.
+// Thread safety: every method is const and may be called from several
+// threads at once on one instance (serve and batch share one per process);
+// an implementation that holds mutable state guards it itself.
 class IntrinsicsEstimator {
  public:
   virtual ~IntrinsicsEstimator() = default;
@@ -29,10 +32,5 @@ class IntrinsicsEstimator {
   virtual PinholeCamera Estimate(const IntrinsicsInput& input) const = 0;
 };
 
-// `spec` is given | fov:DEGREES | exif | onnx:PATH | kserve:URL#MODEL.
-// "given" uses input.given; "fov:60" a fixed vertical FOV; ONNX and KServe
-// models return the vertical FOV (their card as for MakeDepthEstimator).
-std::unique_ptr<IntrinsicsEstimator> MakeIntrinsicsEstimator(const std::string& spec,
-                                                             const ModelOptions& options = {});
 
 }  // namespace spatialpin

@@ -1,3 +1,4 @@
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/models/model_card.h"
 
 #include <cmath>
@@ -7,7 +8,7 @@
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/util/file_bytes.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
@@ -136,13 +137,7 @@ ModelCard ModelCard::FromJson(const nlohmann::json& j, const std::string& what) 
 
 ModelCard ModelCard::Load(const std::filesystem::path& path) {
   const std::string what = "model card " + path.string();
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(ReadFileBytes(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(fmt::format("{}: not valid JSON ({})", what, e.what()));
-  }
-  ModelCard card = FromJson(j, what);
+  ModelCard card = FromJson(ReadJsonFile(path, what), what);
   if (!card.model_path.empty() && std::filesystem::path(card.model_path).is_relative())
     card.model_path = (path.parent_path() / card.model_path).string();
   return card;

@@ -1,3 +1,4 @@
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/models/models_config.h"
 
 #include <algorithm>
@@ -5,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/util/file_bytes.h"
 #include "spatialpin/models/backend_spec.h"
 #include "spatialpin/util/error.h"
 
@@ -35,7 +36,7 @@ BackendChoice ParseChoice(const nlohmann::json& j, const std::filesystem::path& 
       if (!j["card"].is_string()) throw Error(what + ": \"card\" must be a path string");
       c.options.card_path = Resolve(j["card"].get<std::string>(), base_dir);
     }
-    KServeOptions& k = c.options.kserve;
+    HttpRetryOptions& k = c.options.kserve;
     k.timeout_s = Positive(j, "timeout_s", k.timeout_s, what);
     k.connect_timeout_s = Positive(j, "connect_timeout_s", k.connect_timeout_s, what);
     k.backoff_s = Positive(j, "backoff_s", k.backoff_s, what);
@@ -82,13 +83,7 @@ ModelsConfig ModelsConfig::FromJson(const nlohmann::json& j, const std::filesyst
 
 ModelsConfig ModelsConfig::Load(const std::filesystem::path& path) {
   const std::string what = "config " + path.string();
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(ReadFileBytes(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(fmt::format("{}: not valid JSON ({})", what, e.what()));
-  }
-  return FromJson(j, path.parent_path(), what);
+  return FromJson(ReadJsonFile(path, what), path.parent_path(), what);
 }
 
 }  // namespace spatialpin

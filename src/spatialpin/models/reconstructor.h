@@ -38,6 +38,9 @@ struct Reconstruction {
 };
 
 // One object's 3D mesh.
+// Thread safety: every method is const and may be called from several
+// threads at once on one instance (serve and batch share one per process);
+// an implementation that holds mutable state guards it itself.
 class Reconstructor {
  public:
   virtual ~Reconstructor() = default;
@@ -45,22 +48,5 @@ class Reconstructor {
   // Throws spatialpin::Error naming the backend and the problem.
   virtual Reconstruction Reconstruct(const ReconstructionInput& input) const = 0;
 };
-
-// The frame's own mesh file (PLY, OBJ, glTF/GLB; millimetres detected). When
-// the object has none: `fallback` when given, else an error.
-class FileReconstructor : public Reconstructor {
- public:
-  explicit FileReconstructor(std::unique_ptr<Reconstructor> fallback = nullptr) : fallback_(std::move(fallback)) {}
-  std::string Name() const override { return "file"; }
-  Reconstruction Reconstruct(const ReconstructionInput& input) const override;
-
- private:
-  std::unique_ptr<Reconstructor> fallback_;
-};
-
-// The object cut out as an RGBA PNG: the occlusion-free mask's bounding box
-// grown by `margin` of its size on each side (clipped to the image), colour
-// from input.bgr, alpha 255 inside the mask and 0 outside.
-std::string EncodeObjectCrop(const ReconstructionInput& input, double margin = 0.1);
 
 }  // namespace spatialpin

@@ -8,7 +8,7 @@
 
 #include "spatialpin/geometry/camera.h"
 #include "spatialpin/geometry/plane_fit.h"
-#include "spatialpin/models/depth_estimator.h"  // ModelOptions
+#include "spatialpin/models/model_options.h"
 
 namespace spatialpin {
 
@@ -27,6 +27,9 @@ struct SegmentPrompt {
 };
 
 // One object's mask in one image.
+// Thread safety: every method is const and may be called from several
+// threads at once on one instance (serve and batch share one per process);
+// an implementation that holds mutable state guards it itself.
 class Segmenter {
  public:
   virtual ~Segmenter() = default;
@@ -35,11 +38,5 @@ class Segmenter {
   virtual cv::Mat Segment(const cv::Mat& bgr, const SegmentPrompt& prompt) const = 0;
 };
 
-// `spec` is box-depth | grabcut | onnx:MODEL.onnx | onnx:CARD.json |
-// kserve:URL#MODEL (a box-prompted mask model; a KServe model without a card
-// takes xyxy boxes in input pixels and returns logits). Model backends load
-// or query the server here. ("files", masks from the frame folder, is not a
-// segmenter: the frame already has them.)
-std::unique_ptr<Segmenter> MakeSegmenter(const std::string& spec, const ModelOptions& options = {});
 
 }  // namespace spatialpin

@@ -38,6 +38,9 @@ struct VlmReply {
 // OpenAI-compatible HTTP client, and the cassette recorder/replayer that wrap
 // it. Errors are spatialpin::Error naming the backend, the stage and the
 // problem, never the API key.
+// Thread safety: every method is const and may be called from several
+// threads at once on one instance (serve and batch share one per process);
+// an implementation that holds mutable state guards it itself.
 class Vlm {
  public:
   virtual ~Vlm() = default;

@@ -7,8 +7,8 @@
 
 #include <fmt/format.h>
 
-#include "spatialpin/image/file_bytes.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/file_bytes.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {

@@ -8,9 +8,9 @@
 #include "spatialpin/mesh/glb_writer.h"
 #include "spatialpin/models/backends/opencv_inpainter.h"
 #include "spatialpin/reason/geometric_answerer.h"
-#include "spatialpin/reason/scene_outputs.h"
+#include "spatialpin/scene/scene_folder.h"
 #include "spatialpin/render/rasterizer.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/scene/scene_json.h"
 #include "spatialpin/util/error.h"
 
@@ -30,23 +30,6 @@ const SceneObject& Moving(const Scene& scene, const Trajectory& trajectory) {
 TriangleMesh ObjectFrameMesh(const SceneObject& o) { return o.mesh_world.Transformed(Sim3(o.world_from_object.Inverse())); }
 
 }  // namespace
-
-SceneFolder LoadSceneFolder(const fs::path& dir) {
-  SceneFolder f;
-  f.dir = dir;
-  f.scene = ReadSceneFolder(dir);
-  // Planning needs every ok object's mesh, which ReadSceneFolder leaves out when its file is gone.
-  for (const SceneObject& o : f.scene.objects)
-    if (o.ok && !o.mesh_path.empty() && o.mesh_world.empty())
-      throw Error(fmt::format("{}: object {}'s mesh is missing or empty", (dir / o.mesh_path).string(), o.id));
-  for (const fs::path& base : {fs::path(f.scene.frame_dir), dir / f.scene.frame_dir})
-    for (const char* name : {"rgb.png", "rgb.jpg"})
-      if (f.rgb.empty() && !f.scene.frame_dir.empty() && fs::exists(base / name)) {
-        f.rgb = ReadRgb(base / name);
-        f.frame = base;
-      }
-  return f;
-}
 
 cv::Mat FrameObjectMask(const SceneFolder& folder, int id) {
   const fs::path path = folder.frame / "masks" / fmt::format("obj_{}.png", id);

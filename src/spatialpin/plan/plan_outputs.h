@@ -7,19 +7,9 @@
 
 #include "spatialpin/plan/trajectory.h"
 #include "spatialpin/scene/scene.h"
+#include "spatialpin/scene/scene_folder.h"
 
 namespace spatialpin {
-
-// A folder written by `spatialpin scene`: scene.json with each ok object's
-// placed mesh (meshes/obj_<id>.ply) loaded into mesh_world, and the input
-// image of its frame folder (frame_dir as written, else relative to the
-// scene folder; empty when neither holds rgb.png or rgb.jpg).
-struct SceneFolder {
-  std::filesystem::path dir;
-  Scene scene;
-  cv::Mat rgb;                   // BGR, may be empty
-  std::filesystem::path frame;   // the frame folder rgb came from (empty without rgb)
-};
 
 // The moving object's visible mask in that frame (masks/obj_<id>.png), or an empty Mat when it has none.
 cv::Mat FrameObjectMask(const SceneFolder& folder, int id);
@@ -29,8 +19,6 @@ cv::Mat FrameObjectMask(const SceneFolder& folder, int id);
 // silhouette at the start pose — dilated by a few pixels and filled by
 // Telea's inpainting (cv::inpaint). Empty `rgb` gives an empty Mat.
 cv::Mat InpaintMovingObject(const Scene& scene, const cv::Mat& rgb, int object_id, const cv::Mat& mask = cv::Mat());
-// Throws spatialpin::Error naming the file for a missing scene.json or an unreadable mesh.
-SceneFolder LoadSceneFolder(const std::filesystem::path& dir);
 
 // animation.glb: every ok object's placed mesh, in glTF's y-up frame, and the
 // moving object's node keyed by the trajectory's poses.

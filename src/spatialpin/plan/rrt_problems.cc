@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {

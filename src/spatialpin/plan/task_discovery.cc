@@ -1,3 +1,4 @@
+#include "spatialpin/plan/plan_task.h"
 #include "spatialpin/plan/task_discovery.h"
 
 #include <cctype>
@@ -5,10 +6,10 @@
 
 #include <fmt/format.h>
 
-#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/util/file_bytes.h"
 #include "spatialpin/plan/motion_plan.h"
 #include "spatialpin/plan/waypoints.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
@@ -43,12 +44,14 @@ nlohmann::json PlanTask(const VlmPipeline& vlm, const SceneFolder& folder, const
     const std::string reply = vlm.PlanMotion(folder.scene, task);
     WriteFileAtomic(dir / "motion_reply.txt", reply);
     const std::string what = fmt::format("task '{}' motion plan ({})", task.name, (dir / "motion_reply.txt").string());
-    MotionPlan plan = ParseMotionPlanText(reply, what);
-    if (plan.task_name.empty()) plan.task_name = task.name;
-    ValidateMotionPlan(plan, folder.scene, task.manipulating, what);
-    WriteJsonFileAtomic(dir / "plan.json", MotionPlanToJson(plan));
-    const Trajectory trajectory =
-        PlanTrajectory(folder.scene, plan.manipulating_object, PlanWaypoints(plan, folder.scene), options);
+    MotionPlan parsed = ParseMotionPlanText(reply, what);
+    if (parsed.task_name.empty()) parsed.task_name = task.name;
+    // A plan that does not fit the scene keeps no plan.json; one without a path does.
+    ValidateMotionPlan(parsed, folder.scene, task.manipulating, what);
+    WriteJsonFileAtomic(dir / "plan.json", MotionPlanToJson(parsed));
+    const PlannedTask planned = PlanTask(parsed, folder.scene, task.manipulating, what, options);
+    const MotionPlan& plan = planned.plan;
+    const Trajectory& trajectory = planned.trajectory;
     const fs::path video_path = WriteTrajectoryOutputs(folder, trajectory, dir, video);
     double length = 0;
     for (const TrajectorySegment& s : trajectory.segments) length += s.length_m;

@@ -10,7 +10,7 @@
 
 #include "spatialpin/geometry/interpolation.h"
 #include "spatialpin/plan/shape_collision.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 
 // trajectory.json, schema "spatialpin-trajectory/1" (metres, seconds, world frame):

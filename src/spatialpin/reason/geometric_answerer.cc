@@ -520,14 +520,4 @@ Answer AnswerGeometric(const Scene& scene, const std::string& question) {
   return AnswerParsed(scene, ParseQuestion(question, scene));
 }
 
-Scene ReadSceneFolder(const std::filesystem::path& dir) {
-  Scene scene = ReadSceneJson(dir / "scene.json");
-  for (auto& o : scene.objects) {
-    if (!o.ok || o.mesh_path.empty()) continue;
-    const std::filesystem::path mesh = dir / o.mesh_path;
-    if (std::filesystem::exists(mesh)) o.mesh_world = ReadMesh(mesh, MeshUnits::kMetres);
-  }
-  return scene;
-}
-
 }  // namespace spatialpin

@@ -40,9 +40,6 @@ Answer AnswerParsed(const Scene& scene, const ParsedQuestion& parsed);
 // it by a little for coarse meshes.)
 double MeshSurfaceGap(const TriangleMesh& a, const TriangleMesh& b);
 
-// A `spatialpin scene` output folder: scene.json and, when present, the placed
-// meshes it names (meshes/obj_<id>.ply), so that volumes and surface gaps come
-// from the meshes rather than the boxes.
-Scene ReadSceneFolder(const std::filesystem::path& dir);
+
 
 }  // namespace spatialpin

@@ -7,7 +7,8 @@
 
 #include "spatialpin/mesh/mesh_io.h"
 #include "spatialpin/reason/answer_test_scene.h"
-#include "spatialpin/reason/scene_outputs.h"
+#include "spatialpin/reason/context_text.h"
+#include "spatialpin/scene/scene_folder.h"
 #include "spatialpin/util/expect_error_test.h"
 #include "spatialpin/util/temp_dir_test.h"
 
@@ -167,7 +168,7 @@ class ReadSceneFolderTest : public testing::TempDirTest {};
 TEST_F(ReadSceneFolderTest, LoadsThePlacedMeshes) {
   Scene scene = testing::AnswerTestScene();
   scene.camera = PinholeCamera::FromVerticalFov(60.0 * M_PI / 180.0, 64, 48);
-  WriteSceneOutputs(scene, cv::Mat(48, 64, CV_8UC3, cv::Scalar(90, 90, 90)), dir_);
+  WriteSceneFolder(scene, dir_);
   const Scene read = ReadSceneFolder(dir_);
   ASSERT_EQ(read.objects.size(), scene.objects.size());
   EXPECT_NEAR(read.objects[1].mesh_world.Volume(), 0.3 * 0.2 * 0.1, 1e-6);

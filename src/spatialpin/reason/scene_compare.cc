@@ -6,7 +6,7 @@
 #include <numbers>
 #include <optional>
 
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/json_file.h"
 
 namespace spatialpin {
 namespace {
@@ -14,13 +14,10 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kRadToDeg = 180.0 / kPi;
 constexpr double kMinBaselineM = 0.05;   // two objects closer than this give no usable direction
-constexpr double kDistinctWd = 0.15;     // W and D differing by more than this fraction tell 90 deg turns apart
 
 double Wrap(double a) { return std::remainder(a, 2 * kPi); }  // into [-pi, pi]
 
 Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
-
-bool DistinctWd(const Eigen::Vector3d& s) { return std::abs(s.x() - s.y()) > kDistinctWd * std::max(s.x(), s.y()); }
 
 // Yaw between two assigned-axes frames of one object (see ObjectChange).
 struct Yaw {
@@ -149,14 +146,6 @@ nlohmann::json Vec(const Eigen::Vector3d& v) { return ToJson(v); }
 nlohmann::json VecCm(const Eigen::Vector3d& v) { return ToJson(Eigen::Vector3d(v * 100.0)); }
 
 }  // namespace
-
-double YawPeriod(const Eigen::Vector3d& size_m) { return DistinctWd(size_m) ? kPi : kPi / 2; }
-
-double YawOf(const Eigen::Matrix3d& r) { return std::atan2(r(1, 0) - r(0, 1), r(0, 0) + r(1, 1)); }
-
-double PitchOf(const Rigid3& world_from_camera) {
-  return std::asin(std::clamp(-world_from_camera.RotationMatrix().col(2).z(), -1.0, 1.0));
-}
 
 const ObjectChange* SceneChange::FindByIdA(int id_a) const {
   for (const auto& o : objects)

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "spatialpin/geometry/heading.h"
 #include "spatialpin/geometry/rigid3.h"
 #include "spatialpin/reason/object_association.h"
 #include "spatialpin/scene/scene.h"
@@ -85,16 +86,6 @@ struct SceneChange {
   std::map<int, std::string> names_a, names_b;  // every object of each scene, for the appeared/disappeared texts
   const ObjectChange* FindByIdA(int id_a) const;
 };
-
-// Camera-frame-independent helpers, exposed for the synth ground truth.
-// Yaw of a rotation: the angle of the rotation about world z closest to it,
-// counter-clockwise seen from above positive.
-double YawOf(const Eigen::Matrix3d& r);
-// The period of an object box's turn about the vertical as its axes show it:
-// pi when W and D differ by more than 15 %, else pi/2.
-double YawPeriod(const Eigen::Vector3d& size_m);
-// Angle of the camera's optical axis below the horizon.
-double PitchOf(const Rigid3& world_from_camera);
 
 SceneChange CompareScenes(const Scene& a, const Scene& b, const std::map<int, Eigen::Vector3d>& colors_a = {},
                           const std::map<int, Eigen::Vector3d>& colors_b = {}, const CompareOptions& options = {});

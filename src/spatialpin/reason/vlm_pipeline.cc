@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "spatialpin/models/vlm_image.h"
+#include "spatialpin/models/backends/vlm_image.h"
 #include "spatialpin/reason/context_text.h"
 #include "spatialpin/reason/prompt_library.h"
 #include "spatialpin/scene/axes_overlay.h"
@@ -35,6 +35,22 @@ VlmPipeline::VlmPipeline(const Vlm& vlm, const cv::Mat& bgr, const VlmPipelineOp
     : vlm_(vlm), bgr_(bgr), options_(options), switches_(SwitchesFor(options.ablation)) {
   if (bgr.empty() || bgr.type() != CV_8UC3) throw Error("VLM pipeline: the image must be a non-empty CV_8UC3 BGR image");
   history_.push_back({"system", std::string(PromptTemplate(kStageSystem)), {}});
+}
+
+VlmPipeline VlmPipeline::Resume(const Vlm& vlm, const cv::Mat& bgr, const VlmPipelineOptions& options,
+                                 std::vector<VlmMessage> history, std::string context, const std::string& what) {
+  VlmPipeline p(vlm, bgr, options);
+  bool pairs = history.size() >= 3 && history.size() % 2 == 1 && history[0].role == "system";
+  for (size_t i = 1; pairs && i < history.size(); ++i) pairs = history[i].role == (i % 2 ? "user" : "assistant");
+  if (!pairs || context.empty())
+    throw Error(fmt::format("{}: not a conversation saved after its context stage (system, then user and assistant "
+                            "turns, and the context paragraph)",
+                            what));
+  for (const VlmMessage& m : history) p.image_sent_ = p.image_sent_ || !m.images.empty();
+  p.history_ = std::move(history);
+  p.context_ = std::move(context);
+  p.step_ = kContextDone;
+  return p;
 }
 
 void VlmPipeline::CheckCanRun(Step done, const char* stage) const {

@@ -48,6 +48,14 @@ class VlmPipeline {
   // `bgr`: the input image, CV_8UC3 (sent as PNG). `vlm` must outlive this.
   VlmPipeline(const Vlm& vlm, const cv::Mat& bgr, const VlmPipelineOptions& options = {});
 
+  // A conversation saved after its context stage (History() and Context(),
+  // see vlm_conversation.h), resumed so later stages (Ask, the task stages)
+  // see every earlier turn as they were sent, without sending them again.
+  // Throws naming `what` unless the history is system, then user/assistant
+  // pairs, the last pair the context stage's.
+  static VlmPipeline Resume(const Vlm& vlm, const cv::Mat& bgr, const VlmPipelineOptions& options,
+                            std::vector<VlmMessage> history, std::string context, const std::string& what);
+
   // Stage 1. With object understanding ablated (no-2d) nothing is sent and
   // the objects are `known` (id -> index, name only); that list must then be
   // non-empty. Otherwise `known` is unused.

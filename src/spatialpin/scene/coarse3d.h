@@ -35,4 +35,15 @@ struct CoarseScene {
 CoarseScene EstimateCoarseScene(const cv::Mat& depth_m, const PinholeCamera& camera, const cv::Mat& objects_mask,
                                 const CoarseSceneOptions& options = {}, std::uint64_t seed = 0);
 
+// The world frame once a shot angle is known (the VLM's canonicalization),
+// without fitting the plane again: gravity comes from the geometry whenever
+// it can. A support plane seen from above (its normal up in the image) keeps
+// defining up, and the angle is only recorded in frame_source. A plane that is
+// not — a table seen straight from above, or a wall — and no plane at all
+// take the angle: top-down keeps the plane's normal as up, horizontal and
+// bottom-up use the angle's fixed frame (the plane is then a wall). The
+// extents are measured again in the chosen frame.
+CoarseScene ApplyShotAngle(const CoarseScene& coarse, ShotAngle angle, const cv::Mat& depth_m,
+                           const PinholeCamera& camera, const CoarseSceneOptions& options = {});
+
 }  // namespace spatialpin

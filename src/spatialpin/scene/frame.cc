@@ -11,9 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include "spatialpin/image/camera_json.h"
-#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/util/file_bytes.h"
 #include "spatialpin/image/image_io.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
@@ -156,14 +156,19 @@ void CheckNoForeignFrameFiles(const fs::path& dir, const std::set<fs::path>& pla
 
 }  // namespace
 
+fs::path FindFrameImage(const fs::path& dir) {
+  return FindOne(dir, {"rgb.png", "rgb.jpg", "rgb.jpeg"}).value_or(fs::path());
+}
+
 Frame LoadFrame(const fs::path& dir) {
   if (!fs::is_directory(dir)) throw Error(fmt::format("{}: frame folder does not exist", dir.string()));
   Frame frame;
   frame.dir = dir;
-  const auto rgb = FindOne(dir, {"rgb.png", "rgb.jpg", "rgb.jpeg"});
-  if (!rgb) throw Error(fmt::format("{}: missing; every frame folder needs its image (rgb.jpg also accepted)",
-                                    (dir / "rgb.png").string()));
-  frame.rgb = ReadRgb(*rgb);
+  const fs::path rgb = FindFrameImage(dir);
+  if (rgb.empty())
+    throw Error(fmt::format("{}: missing; every frame folder needs its image (rgb.jpg or rgb.jpeg also accepted)",
+                            (dir / "rgb.png").string()));
+  frame.rgb = ReadRgb(rgb);
   const cv::Size size = frame.rgb.size();
 
   double depth_scale_m = kDefaultDepthScaleM;
@@ -171,7 +176,7 @@ Frame LoadFrame(const fs::path& dir) {
     const CameraFile file = ReadCameraJson(camera);
     if (file.camera.width != size.width || file.camera.height != size.height)
       throw Error(fmt::format("{}: says {}x{} but {} is {}x{}", camera.string(), file.camera.width,
-                              file.camera.height, rgb->filename().string(), size.width, size.height));
+                              file.camera.height, rgb.filename().string(), size.width, size.height));
     frame.camera = file.camera;
     depth_scale_m = file.depth_scale_m.value_or(kDefaultDepthScaleM);
   }

@@ -51,6 +51,10 @@ struct Frame {
 // finite positive value. NaN/inf/negative depth pixels become 0 (invalid).
 Frame LoadFrame(const std::filesystem::path& dir);
 
+// A frame folder's image: rgb.png, rgb.jpg or rgb.jpeg (the names LoadFrame
+// reads); empty when it holds none. Throws when it holds two.
+std::filesystem::path FindFrameImage(const std::filesystem::path& dir);
+
 // Writes a frame folder: rgb.png (last, so a folder cut short by a killed run
 // has no image and fails to load rather than loading half), depth.png
 // (16-bit, units of depth_scale_m), camera.json (K, fov_v_deg, width, height,

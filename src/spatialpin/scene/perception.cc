@@ -1,3 +1,4 @@
+#include "spatialpin/models/registry.h"
 #include "spatialpin/scene/perception.h"
 
 #include <memory>
@@ -12,12 +13,6 @@
 
 namespace spatialpin {
 namespace {
-
-std::filesystem::path RgbPath(const Frame& frame) {
-  for (const char* name : {"rgb.jpg", "rgb.jpeg", "rgb.png"})
-    if (std::filesystem::exists(frame.dir / name)) return frame.dir / name;
-  return {};
-}
 
 std::unique_ptr<Segmenter> MakePromptedSegmenter(const PerceptionOptions& opt) {
   if (opt.segmenter.spec == "files") {
@@ -43,17 +38,21 @@ PerceptionOptions PerceptionFromConfig(const ModelsConfig& config) {
   return p;
 }
 
-std::optional<TwoStepResult> ApplyPerception(Frame& frame, const PerceptionOptions& opt) {
-  const std::unique_ptr<Segmenter> segmenter = MakePromptedSegmenter(opt);
-  const std::unique_ptr<Inpainter> inpainter = MakeInpainter(opt.inpainter.spec, opt.inpainter.options);
-  // "given" and "sensor" keep what LoadFrame read (already validated).
-  const auto intrinsics = opt.intrinsics.spec == "given"
-                              ? nullptr
-                              : MakeIntrinsicsEstimator(opt.intrinsics.spec, opt.intrinsics.options);
-  const auto depth = opt.depth.spec == "sensor" ? nullptr : MakeDepthEstimator(opt.depth.spec, opt.depth.options);
-  if (intrinsics) frame.camera = intrinsics->Estimate({frame.rgb, RgbPath(frame), frame.camera});
-  if (depth) frame.depth_m = depth->Estimate(frame.rgb, frame.depth_m, frame.camera ? &*frame.camera : nullptr);
-  if (!segmenter) return std::nullopt;
+Perception::Perception(const PerceptionOptions& opt)
+    : options_(opt),
+      segmenter_(MakePromptedSegmenter(opt)),
+      inpainter_(MakeInpainter(opt.inpainter.spec, opt.inpainter.options)),
+      intrinsics_(opt.intrinsics.spec == "given" ? nullptr
+                                                 : MakeIntrinsicsEstimator(opt.intrinsics.spec, opt.intrinsics.options)),
+      depth_(opt.depth.spec == "sensor" ? nullptr : MakeDepthEstimator(opt.depth.spec, opt.depth.options)) {}
+
+Perception::~Perception() = default;
+
+std::optional<TwoStepResult> Perception::Apply(Frame& frame) const {
+  const PerceptionOptions& opt = options_;
+  if (intrinsics_) frame.camera = intrinsics_->Estimate({frame.rgb, FindFrameImage(frame.dir), frame.camera});
+  if (depth_) frame.depth_m = depth_->Estimate(frame.rgb, frame.depth_m, frame.camera ? &*frame.camera : nullptr);
+  if (!segmenter_) return std::nullopt;
 
   TwoStepInput input;
   input.bgr = frame.rgb;
@@ -72,14 +71,14 @@ std::optional<TwoStepResult> ApplyPerception(Frame& frame, const PerceptionOptio
     for (const ObjectPrompt& p : input.objects) {
       SegmentPrompt prompt{p.id, p.description, p.box, frame.depth_m, frame.camera, std::nullopt};
       try {
-        frame.masks[p.id] = segmenter->Segment(frame.rgb, prompt);
+        frame.masks[p.id] = segmenter_->Segment(frame.rgb, prompt);
       } catch (const Error& e) {
         frame.mask_errors[p.id] = e.what();  // this object fails alone
       }
     }
     return std::nullopt;
   }
-  TwoStepResult result = SegmentOcclusionFree(input, *segmenter, *inpainter);
+  TwoStepResult result = SegmentOcclusionFree(input, *segmenter_, *inpainter_);
   for (const ObjectSegmentation& s : result.objects) {
     if (!s.error.empty()) {
       frame.mask_errors[s.id] = s.error;

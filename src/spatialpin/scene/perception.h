@@ -1,10 +1,15 @@
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 
+#include "spatialpin/models/depth_estimator.h"
+#include "spatialpin/models/inpainter.h"
+#include "spatialpin/models/intrinsics_estimator.h"
 #include "spatialpin/models/models_config.h"
-#include "spatialpin/models/two_step_segmentation.h"
+#include "spatialpin/models/segmenter.h"
+#include "spatialpin/scene/two_step_segmentation.h"
 #include "spatialpin/scene/frame.h"
 
 namespace spatialpin {
@@ -25,15 +30,30 @@ struct PerceptionOptions {
 // The perception part of a models config file (ModelsConfig).
 PerceptionOptions PerceptionFromConfig(const ModelsConfig& config);
 
-// Runs the chosen backends on the frame: intrinsics, then depth, then (when
-// the segmenter is not "files") masks from each object's prompt — its
-// objects.json box, or with a detector its description — visible masks, and
-// with `two_step` the occlusion-free masks of Eq. 1. Returns the two-step
-// result (every intermediate image and mask, for WriteTwoStepOutputs) when it
-// ran. An object without a prompt keeps no mask and fails later with that
-// reason; the others go on. Every backend is made (models loaded, servers
-// asked for metadata) before any runs, so a bad name or a missing model
-// fails first.
-std::optional<TwoStepResult> ApplyPerception(Frame& frame, const PerceptionOptions& options);
+// The chosen perception backends, each made once (models loaded, servers
+// asked for metadata) when this is built, so a bad name or a missing model
+// fails before any frame is read. Apply is const and may run on several
+// threads at once (every backend's contract, models/*.h).
+class Perception {
+ public:
+  explicit Perception(const PerceptionOptions& options);
+  ~Perception();
+
+  // Runs the backends on the frame: intrinsics, then depth, then (when the
+  // segmenter is not "files") masks from each object's prompt — its
+  // objects.json box, or with a detector its description — visible masks,
+  // and with `two_step` the occlusion-free masks of Eq. 1. Returns the
+  // two-step result (every intermediate image and mask, for
+  // WriteTwoStepOutputs) when it ran. An object without a prompt keeps no
+  // mask and fails later with that reason; the others go on.
+  std::optional<TwoStepResult> Apply(Frame& frame) const;
+
+ private:
+  PerceptionOptions options_;
+  std::unique_ptr<Segmenter> segmenter_;  // null for "files"
+  std::unique_ptr<Inpainter> inpainter_;
+  std::unique_ptr<IntrinsicsEstimator> intrinsics_;  // null for "given": LoadFrame's camera
+  std::unique_ptr<DepthEstimator> depth_;            // null for "sensor": LoadFrame's depth
+};
 
 }  // namespace spatialpin

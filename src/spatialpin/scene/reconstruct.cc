@@ -1,3 +1,4 @@
+#include "spatialpin/models/registry.h"
 #include "spatialpin/scene/reconstruct.h"
 
 #include <fmt/format.h>
@@ -5,7 +6,7 @@
 
 #include "spatialpin/geometry/obb.h"
 #include "spatialpin/scene/ablation_inputs.h"
-#include "spatialpin/scene/reconstructors.h"
+#include "spatialpin/models/backends/reconstructors.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
@@ -122,6 +123,14 @@ void ReconstructObject(const Frame& frame, const Scene& scene, const Reconstruct
   obj.ok = true;
 }
 
+void CheckFrameUsable(const Frame& frame) {
+  const std::string where = frame.dir.string();
+  if (!frame.camera)
+    throw Error(fmt::format("{}: no camera intrinsics: add camera.json (K or fov_v_deg) or use --intrinsics", where));
+  if (frame.depth_m.empty())
+    throw Error(fmt::format("{}: no metric depth: add depth.png with camera.json's depth_scale_m, or use --depth onnx:MODEL|kserve:URL", where));
+}
+
 }  // namespace
 
 void SetAxesFromMesh(SceneObject& obj, std::uint64_t seed, const std::optional<Eigen::Matrix3d>& world_from_mesh,
@@ -140,21 +149,24 @@ void SetAxesFromMesh(SceneObject& obj, std::uint64_t seed, const std::optional<E
   obj.tilt_rad = TiltFromVertical(axes.rotation);
 }
 
-Scene ReconstructScene(const Frame& frame, const ReconstructOptions& opt) {
-  const std::string where = frame.dir.string();
-  if (!frame.camera)
-    throw Error(fmt::format("{}: no camera intrinsics: add camera.json (K or fov_v_deg) or use --intrinsics", where));
-  if (frame.depth_m.empty())
-    throw Error(fmt::format("{}: no metric depth: add depth.png with camera.json's depth_scale_m, or use --depth onnx:MODEL|kserve:URL", where));
-
-  Scene scene;
-  scene.frame_dir = where;
-  scene.camera = *frame.camera;
-
+CoarseScene EstimateFrameCoarseScene(const Frame& frame, const ReconstructOptions& opt) {
+  CheckFrameUsable(frame);
   cv::Mat objects_mask = cv::Mat::zeros(frame.rgb.size(), CV_8U);
   for (const auto& [id, m] : frame.masks) objects_mask |= m;
   for (const auto& [id, m] : frame.amodal_masks) objects_mask |= m;
-  const CoarseScene cs = EstimateCoarseScene(frame.depth_m, scene.camera, objects_mask, opt.coarse, opt.seed);
+  return EstimateCoarseScene(frame.depth_m, *frame.camera, objects_mask, opt.coarse, opt.seed);
+}
+
+Scene ReconstructScene(const Frame& frame, const ReconstructOptions& opt) {
+  return ReconstructScene(frame, EstimateFrameCoarseScene(frame, opt), opt);
+}
+
+Scene ReconstructScene(const Frame& frame, const CoarseScene& cs, const ReconstructOptions& opt) {
+  CheckFrameUsable(frame);
+  const std::string where = frame.dir.string();
+  Scene scene;
+  scene.frame_dir = where;
+  scene.camera = *frame.camera;
   scene.world_from_camera = cs.world_from_camera;
   scene.frame_source = cs.frame_source;
   scene.support_plane = cs.support_plane;

@@ -3,7 +3,7 @@
 #include <map>
 
 #include "spatialpin/models/reconstructor.h"
-#include "spatialpin/scene/depth_lift.h"
+#include "spatialpin/mesh/depth_lift.h"
 #include "spatialpin/scene/coarse3d.h"
 #include "spatialpin/scene/frame.h"
 #include "spatialpin/scene/object_fit.h"
@@ -44,6 +44,14 @@ struct ReconstructOptions {
 // still produced. Throws only when the frame as a whole cannot be used (no
 // camera, no depth), naming what would provide it.
 Scene ReconstructScene(const Frame& frame, const ReconstructOptions& options = {});
+
+// The same in two steps, so that a pipeline can settle the world frame (the
+// VLM's canonicalization) on the very scene extents the scene will have:
+// stage 1 on the frame's depth with every object's masks excluded from the
+// support-plane fit (throws like ReconstructScene without camera or depth),
+// then the rest in `coarse`'s world frame.
+CoarseScene EstimateFrameCoarseScene(const Frame& frame, const ReconstructOptions& options = {});
+Scene ReconstructScene(const Frame& frame, const CoarseScene& coarse, const ReconstructOptions& options = {});
 
 // The object's pose, axes and size from its placed world-frame mesh: the
 // minimal OBB, DESIGN.md's axis rule, tilt from world up. When the mesh comes

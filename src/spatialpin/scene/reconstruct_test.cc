@@ -1,3 +1,4 @@
+#include "spatialpin/models/registry.h"
 #include "spatialpin/scene/reconstruct.h"
 
 #include <filesystem>
@@ -7,7 +8,7 @@
 #include "spatialpin/geometry/world_frame.h"
 #include "spatialpin/mesh/mesh_io.h"
 #include "spatialpin/mesh/primitives.h"
-#include "spatialpin/scene/reconstructors.h"
+#include "spatialpin/models/backends/reconstructors.h"
 #include "spatialpin/scene/test_scenes.h"
 #include "spatialpin/util/error.h"
 

@@ -5,7 +5,8 @@
 
 #include <fmt/format.h>
 
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/geometry/rigid3_json.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
@@ -68,7 +69,7 @@ SceneObject ObjectFromJson(const JsonAt& j) {
     if (o.ok) return j[key];
     return j.Find(key);
   };
-  if (auto m = field("world_from_object")) o.world_from_object = m->RigidMatrix();
+  if (auto m = field("world_from_object")) o.world_from_object = RigidFromJson(*m);
   if (auto s = field("size_m")) {
     o.size_m = s->Vec3();
     if (o.ok && (o.size_m.array() < 0).any()) s->Fail("must not be negative");
@@ -138,7 +139,7 @@ Scene SceneFromJson(const nlohmann::json& doc, const std::string& what) {
   const JsonAt cam = j["camera"];
   s.camera = PinholeCamera::FromK(cam["K"].Matrix(3, 3), cam["width"].Int(), cam["height"].Int());
   s.camera.Validate(what + ": field 'camera'");
-  s.world_from_camera = j["world_from_camera"]["matrix"].RigidMatrix();
+  s.world_from_camera = RigidFromJson(j["world_from_camera"]["matrix"]);
   s.frame_source = j["frame_source"].String();
   if (auto sp = j.Find("support_plane")) {
     SupportPlane p;

@@ -7,7 +7,7 @@
 
 #include "spatialpin/geometry/camera.h"
 #include "spatialpin/mesh/triangle_mesh.h"
-#include "spatialpin/scene/mask_shape.h"
+#include "spatialpin/image/mask_shape.h"
 #include "spatialpin/scene/scene.h"
 
 namespace spatialpin {

@@ -5,7 +5,7 @@
 
 #include "spatialpin/geometry/obb.h"
 #include "spatialpin/geometry/world_frame.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/json_file.h"
 
 namespace spatialpin::real {
 

@@ -6,9 +6,10 @@
 
 #include <fmt/format.h>
 
-#include "spatialpin/eval/synth/synth_random.h"
-#include "spatialpin/image/file_bytes.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/synth/synth_random.h"
+#include "spatialpin/util/file_bytes.h"
+#include "spatialpin/geometry/rigid3_json.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::real {
@@ -69,7 +70,7 @@ FrameQaObjects ReadFrameQaObjects(const fs::path& gt_json) {
     gt.Fail(
         "has no 'world_from_camera': the questions are asked in a gravity-aligned frame, and this frame's "
         "gravity is unknown");
-  const Rigid3 world_from_camera = (*world)["matrix"].RigidMatrix();
+  const Rigid3 world_from_camera = RigidFromJson((*world)["matrix"]);
   FrameQaObjects out;
   out.scene = gt["scene"].String();
   std::vector<synth::QaObject> all;

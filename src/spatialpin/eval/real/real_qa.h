@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "spatialpin/eval/synth/questions.h"
+#include "spatialpin/synth/questions.h"
 
 namespace spatialpin::real {
 

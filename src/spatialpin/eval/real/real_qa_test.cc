@@ -11,8 +11,8 @@
 #include "spatialpin/eval/real/sunrgbd_import.h"
 #include "spatialpin/eval/real/ycbv_import.h"
 #include "spatialpin/eval/vqa/bench_question.h"
-#include "spatialpin/image/file_bytes.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/file_bytes.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/expect_error_test.h"
 #include "spatialpin/util/temp_dir_test.h"
 

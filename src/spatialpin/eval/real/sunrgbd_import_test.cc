@@ -8,7 +8,7 @@
 
 #include "spatialpin/eval/scene_eval/scene_eval.h"
 #include "spatialpin/geometry/obb.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::real {

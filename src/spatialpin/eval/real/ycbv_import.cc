@@ -5,7 +5,7 @@
 #include "spatialpin/geometry/plane_fit.h"
 #include "spatialpin/image/image_io.h"
 #include "spatialpin/mesh/mesh_io.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::real {

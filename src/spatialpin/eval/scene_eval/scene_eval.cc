@@ -8,7 +8,8 @@
 
 #include <fmt/format.h>
 
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/geometry/rigid3_json.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/scene/scene_json.h"
 #include "spatialpin/util/error.h"
 
@@ -52,8 +53,8 @@ bool IsRound(const std::string& shape) { return shape == "cylinder" || shape == 
 std::optional<Rigid3> WorldFromCamera(const JsonAt& j) {
   const auto w = j.Find("world_from_camera");
   if (!w) return std::nullopt;
-  if (w->value().is_object()) return (*w)["matrix"].RigidMatrix();
-  return w->RigidMatrix();
+  if (w->value().is_object()) return RigidFromJson((*w)["matrix"]);
+  return RigidFromJson(*w);
 }
 
 GtObject GtObjectFromJson(const JsonAt& j, const std::optional<Rigid3>& world_from_camera) {
@@ -63,9 +64,9 @@ GtObject GtObjectFromJson(const JsonAt& j, const std::optional<Rigid3>& world_fr
   if (auto s = j.Find("shape")) o.shape = s->String();
   std::optional<Rigid3> camera_from_object;
   if (auto m = j.Find("camera_from_object")) {
-    camera_from_object = m->RigidMatrix();
+    camera_from_object = RigidFromJson(*m);
   } else if (auto wm = j.Find("world_from_object"); wm && world_from_camera) {
-    camera_from_object = world_from_camera->Inverse() * wm->RigidMatrix();
+    camera_from_object = world_from_camera->Inverse() * RigidFromJson(*wm);
   }
   if (auto c = j.Find("center_camera")) {
     o.center_camera = c->Vec3();

@@ -7,9 +7,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "spatialpin/eval/synth/ground_truth.h"
-#include "spatialpin/eval/synth/synth_dataset.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/synth/ground_truth.h"
+#include "spatialpin/synth/synth_dataset.h"
+#include "spatialpin/geometry/rigid3_json.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/scene/scene_json.h"
 #include "spatialpin/util/error.h"
 
@@ -186,14 +187,14 @@ TEST(SceneEval, GroundTruthFromWorldPosesAndAxesAlone) {
   // No camera_from_object: the reader composes world_from_camera^-1 with the
   // world pose, or with the world axes and centre.
   Fixture f = MakeFixture();
-  const Rigid3 wfc = JsonAt(f.gt, "gt")["world_from_camera"]["matrix"].RigidMatrix();
+  const Rigid3 wfc = RigidFromJson(JsonAt(f.gt, "gt")["world_from_camera"]["matrix"]);
   nlohmann::json& o0 = f.gt["objects"][0];
-  const Rigid3 c0 = JsonAt(o0, "gt")["camera_from_object"].RigidMatrix();
+  const Rigid3 c0 = RigidFromJson(JsonAt(o0, "gt")["camera_from_object"]);
   o0.erase("camera_from_object");
   o0.erase("center_camera");
   o0["world_from_object"] = ToJson(Eigen::MatrixXd((wfc * c0).Matrix()));
   nlohmann::json& o2 = f.gt["objects"][2];
-  const Rigid3 c2 = JsonAt(o2, "gt")["camera_from_object"].RigidMatrix();
+  const Rigid3 c2 = RigidFromJson(JsonAt(o2, "gt")["camera_from_object"]);
   o2.erase("camera_from_object");
   o2.erase("center_camera");
   const Rigid3 w2 = wfc * c2;

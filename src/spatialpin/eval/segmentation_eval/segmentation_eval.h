@@ -5,7 +5,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "spatialpin/models/two_step_segmentation.h"
+#include "spatialpin/scene/two_step_segmentation.h"
 
 namespace spatialpin {
 

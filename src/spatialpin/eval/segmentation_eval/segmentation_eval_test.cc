@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include "spatialpin/eval/synth/synth_dataset.h"
+#include "spatialpin/synth/synth_dataset.h"
 #include "spatialpin/models/backends/box_depth_segmenter.h"
 #include "spatialpin/models/backends/grabcut_segmenter.h"
 #include "spatialpin/models/backends/opencv_inpainter.h"

@@ -6,10 +6,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "spatialpin/eval/synth/questions.h"
-#include "spatialpin/eval/synth/synth_dataset.h"
+#include "spatialpin/synth/questions.h"
+#include "spatialpin/synth/synth_dataset.h"
 #include "spatialpin/eval/vqa/vqa_runner.h"
-#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/util/file_bytes.h"
 #include "spatialpin/scene/frame.h"
 #include "spatialpin/scene/perception.h"
 #include "spatialpin/scene/reconstruct.h"
@@ -96,7 +96,7 @@ TEST_F(GeometricBaseline, BarsOnReconstructedSynthScenes) {
   synth::WriteSynthDataset(dir_ / "synth", 4, 11, options, false, 1);
   const auto provider = [](const fs::path& frame_dir) {
     Frame frame = LoadFrame(frame_dir);
-    ApplyPerception(frame, PerceptionOptions{});
+    Perception(PerceptionOptions{}).Apply(frame);
     return ReconstructScene(frame, ReconstructOptions{});
   };
   const VqaRun run = RunVqa(ReadBenchmark(dir_ / "synth"), provider, AnswerFromGeometry, {});

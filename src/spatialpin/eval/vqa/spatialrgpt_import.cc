@@ -8,10 +8,10 @@
 #include <nlohmann/json.hpp>
 
 #include "spatialpin/eval/vqa/bench_question.h"
-#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/util/file_bytes.h"
 #include "spatialpin/image/image_io.h"
 #include "spatialpin/scene/frame.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::vqa {

@@ -4,11 +4,11 @@
 #include <map>
 #include <optional>
 
-#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/util/file_bytes.h"
 #include "spatialpin/reason/change_answers.h"
 #include "spatialpin/reason/geometric_answerer.h"
 #include "spatialpin/reason/scene_compare.h"
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 #include "spatialpin/util/parallel.h"
 

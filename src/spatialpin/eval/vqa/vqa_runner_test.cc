@@ -6,7 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "spatialpin/scene/json_read.h"
+#include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 #include "spatialpin/util/temp_dir_test.h"
 

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "spatialpin/models/fronto_test_scene.h"
+#include "spatialpin/models/backends/fronto_test_scene.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {

@@ -2,7 +2,7 @@
 
 #include <optional>
 
-#include "spatialpin/models/exif_focal.h"
+#include "spatialpin/models/backends/exif_focal.h"
 #include "spatialpin/models/intrinsics_estimator.h"
 
 namespace spatialpin {

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include "spatialpin/models/fronto_test_scene.h"
+#include "spatialpin/models/backends/fronto_test_scene.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {

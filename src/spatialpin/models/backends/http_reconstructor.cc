@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/util/file_bytes.h"
 #include "spatialpin/mesh/mesh_io.h"
 #include "spatialpin/util/error.h"
 

@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "spatialpin/models/http_transport.h"
-#include "spatialpin/models/reconstructor.h"
+#include "spatialpin/models/backends/http_transport.h"
+#include "spatialpin/models/backends/reconstructors.h"
 
 namespace spatialpin {
 

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "spatialpin/image/file_bytes.h"
+#include "spatialpin/util/file_bytes.h"
 #include "spatialpin/mesh/mesh_io.h"
 #include "spatialpin/mesh/primitives.h"
 #include "spatialpin/util/expect_error_test.h"

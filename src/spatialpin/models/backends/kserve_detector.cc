@@ -1,3 +1,4 @@
+#include "spatialpin/models/registry.h"
 #include "spatialpin/models/backends/kserve_detector.h"
 
 #include <algorithm>

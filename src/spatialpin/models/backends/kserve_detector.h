@@ -1,7 +1,7 @@
 #pragma once
 
 #include "spatialpin/models/box_detector.h"
-#include "spatialpin/models/kserve_client.h"
+#include "spatialpin/models/backends/kserve_client.h"
 #include "spatialpin/models/model_card.h"
 
 namespace spatialpin {

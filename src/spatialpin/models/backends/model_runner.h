@@ -8,7 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/dnn.hpp>
 
-#include "spatialpin/models/kserve_client.h"
+#include "spatialpin/models/backends/kserve_client.h"
 #include "spatialpin/models/model_card.h"
 
 namespace spatialpin {

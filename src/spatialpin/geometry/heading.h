@@ -1,0 +1,24 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include "spatialpin/geometry/rigid3.h"
+
+namespace spatialpin {
+
+// Angles of a rotation or a camera in the world frame (z up), independent of
+// the camera frame; shared by scene comparison and the synth ground truth.
+
+// Yaw of a rotation: the angle of the rotation about world z closest to it,
+// counter-clockwise seen from above positive.
+double YawOf(const Eigen::Matrix3d& r);
+// True when an object box's W and D differ by more than 15 %, so that its
+// axes tell a 90-degree turn apart.
+bool DistinctWd(const Eigen::Vector3d& size_m);
+// The period of an object box's turn about the vertical as its axes show it:
+// pi when W and D are distinct, else pi/2.
+double YawPeriod(const Eigen::Vector3d& size_m);
+// Angle of the camera's optical axis below the horizon.
+double PitchOf(const Rigid3& world_from_camera);
+
+}  // namespace spatialpin

@@ -1,0 +1,99 @@
+#include "spatialpin/scene/two_step_segmentation.h"
+
+#include <gtest/gtest.h>
+
+#include "spatialpin/image/image_io.h"
+#include "spatialpin/models/segmenter.h"
+#include "spatialpin/models/backends/box_depth_segmenter.h"
+#include "spatialpin/models/backends/opencv_inpainter.h"
+#include "spatialpin/models/backends/fronto_test_scene.h"
+#include "spatialpin/util/error.h"
+
+namespace spatialpin {
+namespace {
+
+using testing::FrontoScene;
+using testing::MaskIoU;
+
+TwoStepInput InputOf(const FrontoScene& s) {
+  TwoStepInput in;
+  in.bgr = s.bgr;
+  in.depth_m = s.depth_m;
+  in.camera = s.camera;
+  in.objects = {{0, "a red box", s.object}, {1, "a blue box", s.occluder}};
+  return in;
+}
+
+TEST(TwoStepSegmentation, RecoversPartOfTheHiddenRegion) {
+  const FrontoScene s;
+  const TwoStepResult r = SegmentOcclusionFree(InputOf(s), BoxDepthSegmenter(), OpenCvInpainter());
+  ASSERT_EQ(r.objects.size(), 2u);
+  const ObjectSegmentation& obj = r.objects[0];
+  EXPECT_GT(MaskIoU(obj.occluded_mask, s.object_visible), 0.99);
+  // The occluder is removed, the object kept.
+  EXPECT_EQ(cv::countNonZero(obj.inpaint_mask & s.occluder_mask), s.occluder.area());
+  EXPECT_EQ(cv::countNonZero(obj.inpaint_mask & obj.occluded_mask), 0);
+  EXPECT_TRUE(obj.second_box.contains(s.occluder.br() - cv::Point(1, 1)));
+  const double one_step = MaskIoU(obj.occluded_mask, s.object_amodal);
+  const double two_step = MaskIoU(obj.occlusion_free_mask, s.object_amodal);
+  EXPECT_GT(two_step, one_step + 0.03);  // diffusion recovers about half of the hidden part
+  // The occluder is whole already.
+  EXPECT_GT(MaskIoU(r.objects[1].occlusion_free_mask, s.occluder_mask), 0.99);
+  // Background depth behind the removed objects is the support plane's.
+  ASSERT_TRUE(r.support_plane);
+  EXPECT_NEAR(r.background_depth_m.at<float>(s.object.y + 5, s.object.x + 5), 2.0f, 1e-4);
+  EXPECT_NEAR(r.background_depth_m.at<float>(s.occluder.y + 5, s.occluder.x + 5), 2.0f, 1e-4);
+}
+
+// A segmenter that finds nothing for one object.
+class FailsFor : public Segmenter {
+ public:
+  explicit FailsFor(int id) : id_(id) {}
+  std::string Name() const override { return "fails-for"; }
+  cv::Mat Segment(const cv::Mat& bgr, const SegmentPrompt& p) const override {
+    if (p.object_id == id_) throw Error("detector: nothing matches '" + p.description + "'");
+    return inner_.Segment(bgr, p);
+  }
+
+ private:
+  int id_;
+  BoxDepthSegmenter inner_;
+};
+
+TEST(TwoStepSegmentation, AnObjectWithoutAMaskFailsAlone) {
+  const FrontoScene s;
+  const TwoStepResult r = SegmentOcclusionFree(InputOf(s), FailsFor(1), OpenCvInpainter());
+  ASSERT_EQ(r.objects.size(), 2u);
+  EXPECT_NE(r.objects[1].error.find("nothing matches 'a blue box'"), std::string::npos);
+  EXPECT_EQ(cv::countNonZero(r.objects[1].occlusion_free_mask), 0);
+  EXPECT_TRUE(r.objects[0].error.empty());
+  EXPECT_GT(MaskIoU(r.objects[0].occluded_mask, s.object_visible), 0.99);
+}
+
+TEST(TwoStepSegmentation, WritesEveryStep) {
+  const FrontoScene s;
+  const TwoStepResult r = SegmentOcclusionFree(InputOf(s), BoxDepthSegmenter(), OpenCvInpainter());
+  const auto dir = std::filesystem::temp_directory_path() / "spatialpin_two_step_test";
+  std::filesystem::remove_all(dir);
+  WriteTwoStepOutputs(r, dir);
+  for (const char* f : {"occluded/obj_0.png", "inpaint_masks/obj_1.png", "inpainted/obj_0.png",
+                        "inpainted_depth/obj_0.png", "occlusion_free/obj_1.png", "background.png",
+                        "background_mask.png", "background_depth.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  }
+  EXPECT_EQ(cv::countNonZero(ReadMask(dir / "occlusion_free/obj_0.png") != r.objects[0].occlusion_free_mask), 0);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(TwoStepSegmentation, BadInputThrows) {
+  const FrontoScene s;
+  TwoStepInput in = InputOf(s);
+  in.camera.reset();
+  EXPECT_THROW(SegmentOcclusionFree(in, BoxDepthSegmenter(), OpenCvInpainter()), Error);
+  in = InputOf(s);
+  in.objects.clear();
+  EXPECT_THROW(SegmentOcclusionFree(in, BoxDepthSegmenter(), OpenCvInpainter()), Error);
+}
+
+}  // namespace
+}  // namespace spatialpin
