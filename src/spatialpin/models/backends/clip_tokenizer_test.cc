@@ -52,6 +52,20 @@ TEST(ClipTokenizer, MatchesTheReferenceTokenSequences) {
   }
 }
 
+// The OWL-ViT test model's saved outputs were computed from these ids; the C++ must give the same.
+TEST(ClipTokenizer, GivesTheOwlVitTestModelsQueryIds) {
+  const auto owlvit = nlohmann::json::parse(ReadText(kData / "../torchscript/owlvit_tiny_expected.json"));
+  const ClipTokenizer tokenizer = ClipTokenizer::Load(kData / "../torchscript" / owlvit["vocab"].get<std::string>(),
+                                                      kData / "../torchscript" / owlvit["merges"].get<std::string>());
+  ASSERT_EQ(owlvit["queries"].size(), 3u);
+  for (std::size_t i = 0; i < owlvit["queries"].size(); ++i) {
+    const auto encoding = tokenizer.Encode(owlvit["queries"][i].get<std::string>(), owlvit["context_length"].get<int>(),
+                                           owlvit["pad_id"].get<int64_t>());
+    EXPECT_EQ(encoding.ids, owlvit["input_ids"][i].get<std::vector<int64_t>>());
+    EXPECT_EQ(encoding.attention_mask, owlvit["attention_mask"][i].get<std::vector<int64_t>>());
+  }
+}
+
 TEST(ClipTokenizer, StartAndEndTokensAreTheSpecialIds) {
   const auto vocab = nlohmann::json::parse(ReadText(kData / "vocab.json"));
   const auto encoding = Committed().Encode("a red mug", 8);
