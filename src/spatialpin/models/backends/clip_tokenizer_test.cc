@@ -148,6 +148,25 @@ TEST_F(ClipTokenizerFiles, VersionLineIsOptionalAndWindowsLineEndsAreRead) {
   EXPECT_EQ(Load().Encode("the robot picks up the red mug", 16).ids, reference);
 }
 
+// CLIP merges every occurrence of the best pair before it looks at pairs those merges formed.
+// With "aa a" ranked above "a a", "aaaaaa" (a a a a a a</w>) first becomes aa aa a a</w>, then
+// aa aaa a</w>; merging greedily one pair at a time would give aaa aa a</w> instead.
+TEST_F(ClipTokenizerFiles, EachRankIsMergedEverywhereBeforeTheNext) {
+  const auto committed = nlohmann::json::parse(ReadText(kData / "vocab.json"));
+  nlohmann::json vocab = nlohmann::json::object();
+  for (const auto& [token, id] : committed.items()) {
+    if (id.get<int64_t>() < 512) vocab[token] = id;
+  }
+  vocab["aa"] = 512;
+  vocab["aaa"] = 513;
+  vocab["<|startoftext|>"] = 514;
+  vocab["<|endoftext|>"] = 515;
+  WriteText(vocab_, vocab.dump());
+  WriteText(merges_, "#version: 0.2\naa a\na a\n");
+  EXPECT_THAT(Load().Encode("aaaaaa", 6).ids,
+              ::testing::ElementsAre(514, 512, 513, vocab["a</w>"].get<int64_t>(), 515, 0));
+}
+
 TEST_F(ClipTokenizerFiles, MissingFilesAreNamed) {
   std::filesystem::remove(vocab_);
   testing::ExpectErrorNaming([&] { Load(); }, vocab_, "cannot read");
