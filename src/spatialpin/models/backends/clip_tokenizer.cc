@@ -276,7 +276,8 @@ ClipTokenizer ClipTokenizer::Load(const std::filesystem::path& vocab_json, const
     std::ostringstream what;
     what << "token for byte 0x" << std::hex << b;
     RequireToken(files->vocab, files->byte_unit[b], vocab_json, what.str());
-    RequireToken(files->vocab, files->byte_unit[b] + std::string(kEndOfWord), vocab_json, what.str() + " ending a word");
+    RequireToken(files->vocab, files->byte_unit[b] + std::string(kEndOfWord), vocab_json,
+                 what.str() + " ending a word");
   }
   files->start_id = RequireToken(files->vocab, std::string(kStartToken), vocab_json, "special token");
   files->end_id = RequireToken(files->vocab, std::string(kEndToken), vocab_json, "special token");

@@ -16,7 +16,8 @@
 namespace spatialpin {
 namespace {
 
-const std::filesystem::path kData = std::filesystem::path(SPATIALPIN_SOURCE_DIR) / "src/spatialpin/models/testdata/clip_tokenizer";
+const std::filesystem::path kData =
+    std::filesystem::path(SPATIALPIN_SOURCE_DIR) / "src/spatialpin/models/testdata/clip_tokenizer";
 
 std::string ReadText(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -31,7 +32,9 @@ void WriteText(const std::filesystem::path& path, const std::string& text) {
 
 std::string FromHex(const std::string& hex) {
   std::string bytes;
-  for (std::size_t i = 0; i + 1 < hex.size(); i += 2) bytes.push_back(static_cast<char>(std::stoi(hex.substr(i, 2), nullptr, 16)));
+  for (std::size_t i = 0; i + 1 < hex.size(); i += 2) {
+    bytes.push_back(static_cast<char>(std::stoi(hex.substr(i, 2), nullptr, 16)));
+  }
   return bytes;
 }
 
@@ -46,9 +49,9 @@ TEST(ClipTokenizer, MatchesTheReferenceTokenSequences) {
   for (const auto& c : expected["cases"]) {
     const std::string text = FromHex(c["hex"].get<std::string>());
     const auto encoding = tokenizer.Encode(text, c["context_length"].get<int>(), c["pad_id"].get<int64_t>());
-    EXPECT_EQ(encoding.ids, c["ids"].get<std::vector<int64_t>>()) << "text: " << c.value("text", c["hex"].get<std::string>());
-    EXPECT_EQ(encoding.attention_mask, c["attention_mask"].get<std::vector<int64_t>>())
-        << "text: " << c.value("text", c["hex"].get<std::string>());
+    const std::string shown = c.value("text", c["hex"].get<std::string>());
+    EXPECT_EQ(encoding.ids, c["ids"].get<std::vector<int64_t>>()) << "text: " << shown;
+    EXPECT_EQ(encoding.attention_mask, c["attention_mask"].get<std::vector<int64_t>>()) << "text: " << shown;
   }
 }
 
@@ -200,7 +203,9 @@ TEST_F(ClipTokenizerFiles, VocabWithoutAByteOrSpecialTokenIsRejected) {
 
 TEST_F(ClipTokenizerFiles, BadMergeLinesNameFileAndLine) {
   const std::string merges = ReadText(kData / "merges.txt");
-  const std::string header_and_two = merges.substr(0, merges.find('\n', merges.find('\n', merges.find('\n') + 1) + 1) + 1);
+  std::size_t third_line = 0;  // after the version line and two merges
+  for (int i = 0; i < 3; ++i) third_line = merges.find('\n', third_line) + 1;
+  const std::string header_and_two = merges.substr(0, third_line);
   for (const std::string bad : {"th", "t h e", " th", "th ", ""}) {
     WriteText(merges_, header_and_two + bad + "\nr e\n");
     testing::ExpectErrorNaming([&] { Load(); }, merges_.string() + ":4", "expected two tokens separated by one space");
