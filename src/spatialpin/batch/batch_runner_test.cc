@@ -152,12 +152,12 @@ TEST_F(BatchRunner, ConcurrentJobsWriteTheSameOutputs) {
           << item.name << "/" << f;
 }
 
-TEST_F(BatchRunner, RejectsZeroJobsAndNoSceneBuilder) {
+TEST_F(BatchRunner, RejectsZeroJobsAndNoPipeline) {
   BatchOptions options = testing::FastOptions();
   options.jobs = 0;
   EXPECT_THAT(spatialpin::testing::ErrorOf([&] { RunBatch({}, dir_ / "out", options); }), HasSubstr("--jobs 0"));
   EXPECT_THAT(spatialpin::testing::ErrorOf([&] { RunBatch({}, dir_ / "out", BatchOptions{}); }),
-              HasSubstr("no scene builder"));
+              HasSubstr("no scene pipeline"));
 }
 
 }  // namespace

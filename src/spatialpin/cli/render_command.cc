@@ -55,6 +55,11 @@ struct PosedScene {
 // A scene folder (or its scene.json): each ok object's placed world-frame
 // mesh, seen through camera_from_world.
 PosedScene FromSceneFolder(const fs::path& path) {
+  if (!fs::is_directory(path)) {
+    if (!fs::exists(path)) throw Error(fmt::format("{}: file does not exist", path.string()));
+    if (path.filename() != "scene.json")
+      throw Error(fmt::format("{}: expected a scene folder or its scene.json", path.string()));
+  }
   const Scene scene = LoadSceneFolder(fs::is_directory(path) ? path : path.parent_path()).scene;
   const Sim3 camera_from_world(scene.world_from_camera.Inverse());
   PosedScene posed{scene.camera, {}};

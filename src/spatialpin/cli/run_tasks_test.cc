@@ -34,8 +34,7 @@ TEST_F(RunTasks, TheTasksStagePlansWhatItCanAndTheReportShowsEveryOutcome) {
   ASSERT_EQ(RunCli("synth --scenes 1 --seed 4 --min-objects 2 --max-objects 2 -o " + Quote(dir_ / "synth"), dir_).code, 0);
   std::vector<ScriptedReply> script = TwoObjectSceneReplies();
   script.insert(script.end(), {
-      // The tasks stage: the context on the saved scene, then object 0's tasks and plan, then object 1's.
-      {200, CompletionBody("Two objects stand on a table.")},
+      // The tasks stage resumes the scene stage's conversation: object 0's tasks and plan, then object 1's.
       {200, CompletionBody("Task name: Spin in place\nManipulating object: 0\nInteracting object: 0\n"
                            "Description: Turn object 0 a quarter turn.")},
       {200, CompletionBody("1. rotate_self: Rotate Manipulating Object [0] around its local axis [z] by [90] degrees.")},
@@ -46,7 +45,7 @@ TEST_F(RunTasks, TheTasksStagePlansWhatItCanAndTheReportShowsEveryOutcome) {
                             " --plain-progress --vlm-base-url " + server.BaseUrl() + " --vlm-model m",
                         dir_);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(server.received().size(), 7u);
+  EXPECT_EQ(server.received().size(), 6u);
   EXPECT_THAT(r.err, HasSubstr("tasks: task 00_spin-in-place (Spin in place): planned"));
   const nlohmann::json tasks = ReadJsonFile(dir_ / "out" / "05_tasks" / "tasks.json");
   EXPECT_EQ(tasks["planned"], 1);

@@ -1,10 +1,12 @@
 // `spatialpin serve`: the JSON REST API (eval/serve/spatial_server.h).
 
 #include <fmt/format.h>
-#include <pthread.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -18,6 +20,21 @@
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::cli {
+namespace {
+
+// SIGINT / SIGTERM write one byte here; a thread reads it and stops the
+// server (a signal handler may not). Libraries start threads before main
+// (OpenBLAS's pool), so blocking the signals cannot route them to one thread.
+int stop_pipe[2] = {-1, -1};
+volatile std::sig_atomic_t stop_signal = 0;
+
+extern "C" void OnStopSignal(int signal) {
+  stop_signal = signal;
+  const char byte = 1;
+  [[maybe_unused]] const ssize_t written = write(stop_pipe[1], &byte, 1);
+}
+
+}  // namespace
 
 void RegisterServeCommand(CLI::App& app) {
   struct Args {
@@ -67,28 +84,28 @@ void RegisterServeCommand(CLI::App& app) {
     options.pipeline = &pipeline;
     if (!a->quiet) options.access_log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
 
-    // SIGINT / SIGTERM are taken by one thread that stops the server (a
-    // signal handler may not), blocked everywhere else: before any thread
-    // exists, so the server's pool inherits the mask.
-    sigset_t stop_signals;
-    sigemptyset(&stop_signals);
-    sigaddset(&stop_signals, SIGINT);
-    sigaddset(&stop_signals, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+    if (pipe(stop_pipe) != 0) throw Error("serve: cannot create the pipe that receives SIGINT and SIGTERM");
+    struct sigaction action {};
+    action.sa_handler = OnStopSignal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESTART;
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
     serve::SpatialServer server(std::move(options));
     const int port = server.Bind(a->host, a->port);
     std::atomic<int> received{0};
     std::thread waiter([&] {
-      int signal = 0;
-      sigwait(&stop_signals, &signal);
-      received = signal;
+      char byte = 0;
+      while (read(stop_pipe[0], &byte, 1) < 0 && errno == EINTR) {
+      }
+      received = stop_signal;
       server.Stop();
     });
     std::printf("spatialpin serve: listening on http://%s:%d (%d threads, requests up to %.0f MB, %zu scenes kept)\n",
                 a->host.c_str(), port, a->threads, a->max_request_mb, a->max_scenes);
     std::fflush(stdout);
     server.Listen();
-    if (!received) pthread_kill(waiter.native_handle(), SIGTERM);  // Listen ended by itself: release the waiter
+    if (!received) OnStopSignal(0);  // Listen ended by itself: release the waiter
     waiter.join();
     std::printf("spatialpin serve: stopped (%s)\n", received == SIGINT ? "SIGINT" : "SIGTERM");
   });

@@ -20,6 +20,9 @@ struct HttpRetryOptions {
   uint32_t seed = 0;              // jitter
 };
 
+// A KServe v2 server's timeouts and retries.
+using KServeOptions = HttpRetryOptions;
+
 // How a model backend is reached, beyond its spec.
 struct ModelOptions {
   // An ONNX model's card is this when given, else the file beside the model
@@ -27,7 +30,7 @@ struct ModelOptions {
   // size comes from the server's metadata with the default output (metric
   // depth in metres, or vertical FOV in degrees).
   std::string card_path;
-  HttpRetryOptions kserve;  // timeouts and retries for kserve: specs
+  KServeOptions kserve;  // timeouts and retries for kserve: specs
 };
 
 // How to reach a VLM. Empty strings fall back to the environment:

@@ -36,7 +36,7 @@ BackendChoice ParseChoice(const nlohmann::json& j, const std::filesystem::path& 
       if (!j["card"].is_string()) throw Error(what + ": \"card\" must be a path string");
       c.options.card_path = Resolve(j["card"].get<std::string>(), base_dir);
     }
-    HttpRetryOptions& k = c.options.kserve;
+    KServeOptions& k = c.options.kserve;
     k.timeout_s = Positive(j, "timeout_s", k.timeout_s, what);
     k.connect_timeout_s = Positive(j, "connect_timeout_s", k.connect_timeout_s, what);
     k.backoff_s = Positive(j, "backoff_s", k.backoff_s, what);

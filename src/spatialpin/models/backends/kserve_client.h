@@ -15,7 +15,7 @@ struct KServeTensor {
   std::vector<float> data;
 };
 
-using KServeOptions = HttpRetryOptions;
+
 
 // The model's first input and output, from GET /v2/models/{name}.
 struct KServeModelInfo {
