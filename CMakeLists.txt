@@ -72,6 +72,11 @@ set_source_files_properties(
   ${SP_SRC_ROOT}/spatialpin/mesh/convex_hull_cgal.cc
   PROPERTIES COMPILE_OPTIONS "-O2;-DNDEBUG")
 
+# LibTorch's headers cost ~20 s and 1.2 GB per translation unit: only
+# models/backends/torch_runner.cc includes them (no header of ours does), and
+# consumers of sp_models link LibTorch without seeing its include path.
+target_link_libraries(sp_models PRIVATE ${TORCH_LIBRARIES})
+
 file(GLOB SP_CLI_SOURCES CONFIGURE_DEPENDS ${SP_SRC_ROOT}/spatialpin/cli/*.cc)
 list(FILTER SP_CLI_SOURCES EXCLUDE REGEX "_test\\.cc$")
 add_executable(spatialpin_cli ${SP_CLI_SOURCES})

@@ -18,6 +18,9 @@ if(SPATIALPIN_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
 find_package(benchmark QUIET)
+# LibTorch (Debian's libtorch-dev ships TorchConfig.cmake); its headers are
+# used by one translation unit only (models/backends/torch_runner.cc).
+find_package(Torch REQUIRED)
 
 # Debian ships OpenCV's module packages without a CMake config; find them.
 find_path(OpenCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)

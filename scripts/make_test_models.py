@@ -93,6 +93,34 @@ def fill_inpaint_model():
         [helper.make_tensor_value_info("inpainted", TensorProto.FLOAT, [1, 3, H, W])], inits))
 
 
+def attention_scale_model():
+    """SAM's attention logits: out = (X @ X^T) / 4 for X = image reshaped to 3x(H*W), as 1x1x3x3.
+    OpenCV 4.6's layer fusion silently drops the Div after a MatMul of two variable inputs."""
+    inits = [numpy_helper.from_array(np.array([3, H * W], dtype=np.int64), "rows"),
+             numpy_helper.from_array(np.array([4.0], dtype=np.float32), "four"),
+             numpy_helper.from_array(np.array([1, 1, 3, 3], dtype=np.int64), "out_shape")]
+    nodes = [helper.make_node("Reshape", ["image", "rows"], ["x"]),
+             helper.make_node("Transpose", ["x"], ["xt"], perm=[1, 0]),
+             helper.make_node("MatMul", ["x", "xt"], ["gram"]),
+             helper.make_node("Div", ["gram", "four"], ["scaled"]),
+             helper.make_node("Reshape", ["scaled", "out_shape"], ["depth"])]
+    save(helper.make_graph(nodes, "attention_scale", [
+        helper.make_tensor_value_info("image", TensorProto.FLOAT, [1, 3, H, W])],
+        [helper.make_tensor_value_info("depth", TensorProto.FLOAT, [1, 1, 3, 3])], inits))
+
+
+def unsupported_op_model():
+    """A graph with an op OpenCV 4.6 cannot load (Trilu, used by attention masks)."""
+    nodes = [helper.make_node("Trilu", ["image"], ["depth"], name="causal_mask", upper=1)]
+    graph = helper.make_graph(nodes, "unsupported_op", [
+        helper.make_tensor_value_info("image", TensorProto.FLOAT, [1, 3, H, W])],
+        [helper.make_tensor_value_info("depth", TensorProto.FLOAT, [1, 3, H, W])])
+    model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 14)], producer_name="spatialpin")
+    model.ir_version = 7
+    onnx.checker.check_model(model)
+    onnx.save(model, os.path.join(OUT, "unsupported_op.onnx"))
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     # depth = 0.2 r + 0.3 g + 0.5 b + 1.0 on the normalised input (channel order per card).
@@ -103,6 +131,8 @@ def main():
     conv_model("affine_fov", np.array([20.0, 0.0, 0.0]).reshape(1, 3, 1, 1), np.array([40.0]), "fov", pool=True)
     box_mask_model()
     fill_inpaint_model()
+    attention_scale_model()
+    unsupported_op_model()
     return 0
 
 

@@ -25,8 +25,8 @@ BackendSpec ParseBackendSpec(const std::string& spec, const std::string& what,
   auto fail = [&](const std::string& why) {
     return Error(fmt::format("{} \"{}\": {}", what, spec, why));
   };
-  if (b.kind == "onnx") {
-    if (rest.empty()) throw fail("expected onnx:PATH to a .onnx model");
+  if (b.kind == "onnx" || b.kind == "torchscript") {
+    if (rest.empty()) throw fail(fmt::format("expected {}:PATH to a model or its .json card", b.kind));
     b.path = rest;
   } else if (b.kind == "kserve") {
     const auto hash = rest.rfind('#');

@@ -6,13 +6,13 @@
 namespace spatialpin {
 
 // A parsed backend choice: "sensor", "exif", "given" (kind only),
-// "onnx:PATH" (kind + path), "kserve:URL#MODEL" (kind + url + model),
+// "onnx:PATH" or "torchscript:PATH" (kind + path: the model or its .json card), "kserve:URL#MODEL" (kind + url + model),
 // "fov:DEG" (kind + value), "exif:SENSOR_WIDTH_MM" (kind + value),
 // "http:URL" (kind + url; the reconstructor service). Plain names are the
 // option's own (box-depth, telea, depth-lift, ...).
 struct BackendSpec {
   std::string kind;
-  std::string path;   // onnx
+  std::string path;   // onnx, torchscript
   std::string url;    // kserve base URL, e.g. http://127.0.0.1:8000; the http: endpoint
   std::string model;  // kserve model name
   double value = 0;   // fov

@@ -30,9 +30,10 @@ struct ModelOptions {
   // depth in metres, or vertical FOV in degrees).
   std::string card_path;
   KServeOptions kserve;  // timeouts and retries for kserve: specs
+  int threads = 0;       // torchscript: LibTorch's intra-op threads (0: its default, one per core)
 };
 
-// `spec` is sensor | onnx:PATH | kserve:URL#MODEL. Model backends load (ONNX)
+// `spec` is sensor | onnx:PATH | torchscript:PATH | kserve:URL#MODEL (PATH a model or its .json card). Model backends load (ONNX)
 // or query the server's metadata (KServe) here, so a bad model or a server
 // that is down fails before any image is processed.
 std::unique_ptr<DepthEstimator> MakeDepthEstimator(const std::string& spec, const ModelOptions& options = {});

@@ -13,10 +13,10 @@ std::unique_ptr<Inpainter> MakeInpainter(const std::string& spec, const ModelOpt
   if (b.kind == "telea") return std::make_unique<OpenCvInpainter>(OpenCvInpainter::Method::kTelea);
   if (b.kind == "ns" || b.kind == "navier-stokes")
     return std::make_unique<OpenCvInpainter>(OpenCvInpainter::Method::kNavierStokes);
-  if (b.kind == "onnx" || b.kind == "kserve")
+  if (b.kind == "onnx" || b.kind == "torchscript" || b.kind == "kserve")
     return std::make_unique<ModelInpainter>(
-        MakeModelRunner(spec, "--inpainter", options.card_path, {{"kind", "image"}}, options.kserve));
-  throw Error(fmt::format("--inpainter \"{}\": expected telea, ns, onnx:MODEL or kserve:URL#MODEL", spec));
+        MakeModelRunner(spec, "--inpainter", options.card_path, {{"kind", "image"}}, options.kserve, options.threads));
+  throw Error(fmt::format("--inpainter \"{}\": expected telea, ns, onnx:MODEL, torchscript:MODEL or kserve:URL#MODEL", spec));
 }
 
 }  // namespace spatialpin

@@ -17,11 +17,11 @@ std::unique_ptr<IntrinsicsEstimator> MakeIntrinsicsEstimator(const std::string& 
   if (b.kind == "fov") return std::make_unique<GivenIntrinsics>(b.value * M_PI / 180);
   if (b.kind == "exif")
     return std::make_unique<ExifIntrinsics>(b.value > 0 ? std::optional<double>(b.value) : std::nullopt);
-  if (b.kind == "onnx" || b.kind == "kserve")
+  if (b.kind == "onnx" || b.kind == "torchscript" || b.kind == "kserve")
     return std::make_unique<ModelFov>(
         MakeModelRunner(spec, "--intrinsics", options.card_path, {{"kind", "fov_v"}, {"units", "deg"}},
-                        options.kserve));
-  throw Error(fmt::format("--intrinsics \"{}\": expected given, fov:DEG, exif[:SENSOR_WIDTH_MM], onnx:PATH or "
+                        options.kserve, options.threads));
+  throw Error(fmt::format("--intrinsics \"{}\": expected given, fov:DEG, exif[:SENSOR_WIDTH_MM], onnx:PATH, torchscript:PATH or "
                           "kserve:URL#MODEL",
                           spec));
 }

@@ -41,6 +41,26 @@ std::string Text(const nlohmann::json& j, const char* key, const std::string& fa
   return j[key].get<std::string>();
 }
 
+std::vector<std::string> Names(const nlohmann::json& j, const char* key, const std::string& what) {
+  if (!j.contains(key)) return {};
+  const auto& a = j[key];
+  std::vector<std::string> out;
+  if (a.is_array())
+    for (const auto& e : a)
+      if (e.is_string() && !e.get<std::string>().empty()) out.push_back(e.get<std::string>());
+  if (!a.is_array() || out.size() != a.size() || out.empty())
+    throw Error(fmt::format("{}: \"{}\" must be a non-empty array of names", what, key));
+  return out;
+}
+
+std::string Path(const nlohmann::json& j, const char* key, const std::filesystem::path& base, const std::string& what) {
+  const std::string p = Text(j, key, "", what);
+  if (p.empty() || std::filesystem::path(p).is_absolute() || base.empty()) return p;
+  return (base / p).string();
+}
+
+int RoundUp(int v, int multiple) { return (v + multiple - 1) / multiple * multiple; }
+
 int InputSide(const nlohmann::json& j, const char* key, const std::string& what) {
   if (!j.contains(key) || !j[key].is_number_integer() || j[key].get<int64_t>() < 1 || j[key].get<int64_t>() > 8192)
     throw Error(fmt::format("{}: \"{}\" must be an integer in [1, 8192]", what, key));
@@ -71,10 +91,11 @@ ModelCard ModelCard::FromJson(const nlohmann::json& j, const std::string& what) 
   c.mask_input_name = Text(j, "mask_input_name", c.mask_input_name, what);
   c.text_input_name = Text(j, "text_input_name", c.text_input_name, what);
   static const std::map<std::string, BoxFormat> kBoxFormats = {
-      {"xyxy", BoxFormat::kXyxy}, {"xywh", BoxFormat::kXywh}, {"cxcywh", BoxFormat::kCxcywh}};
+      {"xyxy", BoxFormat::kXyxy}, {"xywh", BoxFormat::kXywh}, {"cxcywh", BoxFormat::kCxcywh},
+      {"corners", BoxFormat::kCorners}};
   const std::string box_format = Text(j, "box_format", "xyxy", what);
   if (!kBoxFormats.count(box_format))
-    throw Error(fmt::format("{}: \"box_format\" must be xyxy, xywh or cxcywh, not \"{}\"", what, box_format));
+    throw Error(fmt::format("{}: \"box_format\" must be xyxy, xywh, cxcywh or corners, not \"{}\"", what, box_format));
   c.box_format = kBoxFormats.at(box_format);
   if (j.contains("box_normalized")) {
     if (!j["box_normalized"].is_boolean()) throw Error(fmt::format("{}: \"box_normalized\" must be true or false", what));
@@ -83,6 +104,64 @@ ModelCard ModelCard::FromJson(const nlohmann::json& j, const std::string& what) 
   c.mask_hole_value = float(Number(j, "mask_hole_value", 1, what));
   if (c.mask_hole_value != 0 && c.mask_hole_value != 1)
     throw Error(fmt::format("{}: \"mask_hole_value\" must be 1 (fill where 1) or 0 (fill where 0)", what));
+
+  static const std::map<std::string, ResizeMode> kResize = {
+      {"stretch", ResizeMode::kStretch}, {"keep_aspect", ResizeMode::kKeepAspect},
+      {"long_side_pad", ResizeMode::kLongSidePad}, {"letterbox", ResizeMode::kLetterbox}, {"native", ResizeMode::kNative}};
+  const std::string resize = Text(j, "resize", "stretch", what);
+  if (!kResize.count(resize))
+    throw Error(fmt::format("{}: \"resize\" must be stretch, keep_aspect, long_side_pad, letterbox or native, not \"{}\"",
+                            what, resize));
+  c.resize = kResize.at(resize);
+  if (j.contains("multiple_of") &&
+      (!j["multiple_of"].is_number_integer() || j["multiple_of"].get<int64_t>() < 1 || j["multiple_of"].get<int64_t>() > 1024))
+    throw Error(fmt::format("{}: \"multiple_of\" must be an integer in [1, 1024]", what));
+  c.multiple_of = j.value("multiple_of", 1);
+  const std::string pad = Text(j, "pad", "zero", what);
+  if (pad != "zero" && pad != "reflect") throw Error(fmt::format("{}: \"pad\" must be \"zero\" or \"reflect\"", what));
+  c.pad_reflect = pad == "reflect";
+  c.inputs = Names(j, "inputs", what);
+  c.outputs = Names(j, "outputs", what);
+  c.box_labels_name = Text(j, "box_labels_name", "", what);
+  if (j.contains("box_shape")) {
+    const auto& a = j["box_shape"];
+    int product = 1;
+    bool ok = a.is_array() && !a.empty() && a.size() <= 4;
+    for (const auto& e : ok ? a : nlohmann::json::array()) {
+      ok = ok && e.is_number_integer() && e.get<int>() >= 1 && e.get<int>() <= 4;
+      if (ok) c.box_shape.push_back(e.get<int>()), product *= e.get<int>();
+    }
+    if (!ok || product != 4 || (c.box_format == BoxFormat::kCorners && c.box_shape.back() != 2))
+      throw Error(fmt::format("{}: \"box_shape\" must be up to 4 dimensions holding the 4 box numbers{}", what,
+                              c.box_format == BoxFormat::kCorners ? ", the last 2 (x, y)" : ""));
+  }
+  if (j.contains("decoder")) {
+    const auto& d = j["decoder"];
+    const std::string dw = what + ": \"decoder\"";
+    if (!d.is_object()) throw Error(dw + " must be an object with a \"model\"");
+    c.decoder_path = Text(d, "model", "", dw);
+    if (c.decoder_path.empty()) throw Error(dw + ": \"model\" must name the decoder file");
+    c.decoder_inputs = Names(d, "inputs", dw);
+    c.decoder_outputs = Names(d, "outputs", dw);
+  }
+  c.crop_margin = Number(j, "crop_margin", 0, what);
+  if (c.crop_margin < 0 || c.crop_margin > 100) throw Error(fmt::format("{}: \"crop_margin\" must be in [0, 100]", what));
+  if (j.contains("tokenizer")) {
+    const auto& t = j["tokenizer"];
+    const std::string tw = what + ": \"tokenizer\"";
+    if (!t.is_object()) throw Error(tw + " must be an object with \"vocab\" and \"merges\"");
+    c.vocab_path = Text(t, "vocab", "", tw);
+    c.merges_path = Text(t, "merges", "", tw);
+    if (c.vocab_path.empty() || c.merges_path.empty()) throw Error(tw + ": \"vocab\" and \"merges\" must name files");
+    if (t.contains("context_length") && (!t["context_length"].is_number_integer() || t["context_length"].get<int>() < 2 ||
+                                         t["context_length"].get<int>() > 4096))
+      throw Error(tw + ": \"context_length\" must be an integer in [2, 4096]");
+    c.context_length = t.value("context_length", c.context_length);
+    if (t.contains("pad_id") && !t["pad_id"].is_number_integer()) throw Error(tw + ": \"pad_id\" must be an integer");
+    c.pad_id = t.value("pad_id", c.pad_id);
+  }
+  c.text_ids_name = Text(j, "text_ids_name", c.text_ids_name, what);
+  c.text_mask_name = Text(j, "text_mask_name", c.text_mask_name, what);
 
   if (!j.contains("output") || !j["output"].is_object())
     throw Error(fmt::format("{}: \"output\" must be an object with a \"kind\"", what));
@@ -131,6 +210,10 @@ ModelCard ModelCard::FromJson(const nlohmann::json& j, const std::string& what) 
   c.boxes_name = Text(o, "boxes_name", c.boxes_name, what);
   c.scores_name = Text(o, "scores_name", c.scores_name, what);
   c.min_score = Number(o, "min_score", c.min_score, what);
+  c.masks_name = Text(o, "masks_name", "", what);
+  c.select_by = Text(o, "select_by", "", what);
+  // Detector scores are read as they come unless the card says they are logits.
+  c.score_logits = c.kind == OutputKind::kBoxes && o.contains("activation") && c.mask_logits;
   return c;
 }
 
@@ -143,24 +226,86 @@ ModelCard ModelCard::Load(const std::filesystem::path& path) {
     throw Error(fmt::format("{}: not valid JSON ({})", what, e.what()));
   }
   ModelCard card = FromJson(j, what);
-  if (!card.model_path.empty() && std::filesystem::path(card.model_path).is_relative())
-    card.model_path = (path.parent_path() / card.model_path).string();
+  const auto base = path.parent_path();
+  const auto resolve = [&](std::string& p) {
+    if (!p.empty() && std::filesystem::path(p).is_relative()) p = (base / p).string();
+  };
+  resolve(card.model_path);
+  resolve(card.decoder_path);
+  resolve(card.vocab_path);
+  resolve(card.merges_path);
   return card;
+}
+
+cv::Rect InputLayout::ContentIn(cv::Size map_size) const {
+  const double fx = double(map_size.width) / canvas.width, fy = double(map_size.height) / canvas.height;
+  const cv::Point tl(int(std::lround(offset.x * fx)), int(std::lround(offset.y * fy)));
+  const cv::Point br(int(std::lround((offset.x + content.width) * fx)), int(std::lround((offset.y + content.height) * fy)));
+  const cv::Rect r = cv::Rect(tl, br) & cv::Rect(cv::Point(0, 0), map_size);
+  return r.empty() ? cv::Rect(cv::Point(0, 0), map_size) : r;
+}
+
+InputLayout ModelCard::LayoutFor(cv::Size image) const {
+  if (image.width < 1 || image.height < 1) throw Error("model input: empty image");
+  InputLayout l;
+  const int m = multiple_of;
+  const double w = image.width, h = image.height;
+  switch (resize) {
+    case ResizeMode::kStretch:
+      l.content = l.canvas = cv::Size(RoundUp(input_width, m), RoundUp(input_height, m));
+      break;
+    case ResizeMode::kKeepAspect: {
+      // Both sides at least the input size, each a multiple (rounded up, so never below).
+      const double s = std::max(input_width / w, input_height / h);
+      l.content = l.canvas = cv::Size(RoundUp(int(std::lround(w * s)), m), RoundUp(int(std::lround(h * s)), m));
+      break;
+    }
+    case ResizeMode::kNative: {
+      const double s = std::min(1.0, std::min(input_width / w, input_height / h));
+      l.content = cv::Size(std::max(1, int(std::lround(w * s))), std::max(1, int(std::lround(h * s))));
+      l.canvas = cv::Size(RoundUp(l.content.width, m), RoundUp(l.content.height, m));
+      break;
+    }
+    case ResizeMode::kLongSidePad:
+    case ResizeMode::kLetterbox: {
+      const double s = std::min(input_width / w, input_height / h);
+      l.content = cv::Size(std::max(1, int(std::lround(w * s))), std::max(1, int(std::lround(h * s))));
+      l.canvas = cv::Size(RoundUp(input_width, m), RoundUp(input_height, m));
+      if (resize == ResizeMode::kLetterbox)
+        l.offset = cv::Point((l.canvas.width - l.content.width) / 2, (l.canvas.height - l.content.height) / 2);
+      break;
+    }
+  }
+  l.sx = l.content.width / w;
+  l.sy = l.content.height / h;
+  return l;
 }
 
 cv::Mat ModelCard::MakeInputBlob(const cv::Mat& bgr) const {
   if (bgr.empty() || bgr.type() != CV_8UC3) throw Error("model input: expected a non-empty 8-bit BGR image");
+  const InputLayout l = LayoutFor(bgr.size());
   cv::Mat resized, fed, scaled;
-  cv::resize(bgr, resized, cv::Size(input_width, input_height), 0, 0, cv::INTER_AREA);
+  if (l.content == bgr.size()) {
+    resized = bgr;
+  } else {
+    cv::resize(bgr, resized, l.content, 0, 0, cv::INTER_AREA);
+  }
+  const int right = l.canvas.width - l.content.width - l.offset.x, bottom = l.canvas.height - l.content.height - l.offset.y;
+  if (pad_reflect && (right || bottom || l.offset.x || l.offset.y))
+    cv::copyMakeBorder(resized, resized, l.offset.y, bottom, l.offset.x, right, cv::BORDER_REFLECT_101);
   if (rgb) cv::cvtColor(resized, fed, cv::COLOR_BGR2RGB); else fed = resized;
   fed.convertTo(scaled, CV_32FC3, pixel_scale);
   const cv::Scalar m(mean[0], mean[1], mean[2]), s(std[0], std[1], std[2]);
   cv::subtract(scaled, m, scaled);
   cv::divide(scaled, s, scaled);
+  // Zero padding comes after normalisation, as SAM pads its normalised tensor.
+  if (scaled.size() != l.canvas)
+    cv::copyMakeBorder(scaled, scaled, l.offset.y, bottom, l.offset.x, right, cv::BORDER_CONSTANT, cv::Scalar::all(0));
   return cv::dnn::blobFromImage(scaled);  // HWC -> 1x3xHxW, no further scaling
 }
 
-cv::Mat ModelCard::ToMetricDepth(const cv::Mat& raw, cv::Size image_size) const {
+cv::Mat ModelCard::ToMetricDepth(const cv::Mat& full, cv::Size image_size) const {
+  const cv::Mat raw = full(LayoutFor(image_size).ContentIn(full.size()));
   cv::Mat out(raw.size(), CV_32F);
   for (int y = 0; y < raw.rows; ++y)
     for (int x = 0; x < raw.cols; ++x) {
@@ -203,14 +348,18 @@ std::string ModelCard::KindName() const {
 
 cv::Mat ModelCard::BoxToModel(const cv::Rect& box, cv::Size image_size) const {
   // Corners in model-input pixels (continuous coordinates: a box covers [x, x + w)).
-  const double sx = double(input_width) / image_size.width, sy = double(input_height) / image_size.height;
-  double x0 = box.x * sx, y0 = box.y * sy, x1 = (box.x + box.width) * sx, y1 = (box.y + box.height) * sy;
+  const InputLayout l = LayoutFor(image_size);
+  double x0 = box.x * l.sx + l.offset.x, y0 = box.y * l.sy + l.offset.y;
+  double x1 = (box.x + box.width) * l.sx + l.offset.x, y1 = (box.y + box.height) * l.sy + l.offset.y;
   if (box_normalized) {
-    x0 /= input_width, x1 /= input_width, y0 /= input_height, y1 /= input_height;
+    x0 /= l.canvas.width, x1 /= l.canvas.width, y0 /= l.canvas.height, y1 /= l.canvas.height;
   }
-  cv::Mat v(1, 4, CV_32F);
+  const std::vector<int> shape =
+      !box_shape.empty() ? box_shape : box_format == BoxFormat::kCorners ? std::vector<int>{1, 2, 2} : std::vector<int>{1, 4};
+  cv::Mat v(int(shape.size()), shape.data(), CV_32F);
   float* p = v.ptr<float>();
   switch (box_format) {
+    case BoxFormat::kCorners:
     case BoxFormat::kXyxy: p[0] = float(x0), p[1] = float(y0), p[2] = float(x1), p[3] = float(y1); break;
     case BoxFormat::kXywh: p[0] = float(x0), p[1] = float(y0), p[2] = float(x1 - x0), p[3] = float(y1 - y0); break;
     case BoxFormat::kCxcywh:
@@ -224,31 +373,38 @@ cv::Rect ModelCard::BoxFromModel(const float* p, cv::Size image_size) const {
   double x0 = p[0], y0 = p[1], x1 = p[2], y1 = p[3];
   if (box_format == BoxFormat::kXywh) x1 = x0 + p[2], y1 = y0 + p[3];
   if (box_format == BoxFormat::kCxcywh) x0 = p[0] - p[2] / 2, y0 = p[1] - p[3] / 2, x1 = p[0] + p[2] / 2, y1 = p[1] + p[3] / 2;
-  const double sx = double(image_size.width) / (box_normalized ? 1 : input_width);
-  const double sy = double(image_size.height) / (box_normalized ? 1 : input_height);
+  const InputLayout l = LayoutFor(image_size);
+  const double nx = box_normalized ? l.canvas.width : 1, ny = box_normalized ? l.canvas.height : 1;
+  const auto ix = [&](double x) { return int(std::lround((x * nx - l.offset.x) / l.sx)); };
+  const auto iy = [&](double y) { return int(std::lround((y * ny - l.offset.y) / l.sy)); };
   // Nearest pixel corners: float boxes carry rounding noise either way.
-  const cv::Point tl(int(std::lround(x0 * sx)), int(std::lround(y0 * sy)));
-  const cv::Point br(int(std::lround(x1 * sx)), int(std::lround(y1 * sy)));
+  const cv::Point tl(ix(x0), iy(y0)), br(ix(x1), iy(y1));
   return cv::Rect(tl, br) & cv::Rect(cv::Point(0, 0), image_size);
 }
 
 cv::Mat ModelCard::MakeMaskBlob(const cv::Mat& mask) const {
   if (mask.empty() || mask.type() != CV_8UC1) throw Error("model mask input: expected a non-empty 8-bit mask");
+  const InputLayout l = LayoutFor(mask.size());
   cv::Mat resized;
   // Downscaling by area averaging: a model pixel is a hole when its image
   // pixels hold any appreciable hole, so thin holes survive.
-  cv::resize(mask, resized, cv::Size(input_width, input_height), 0, 0,
-             mask.cols >= input_width ? cv::INTER_AREA : cv::INTER_NEAREST);
-  cv::Mat fed(resized.size(), CV_32F);
-  for (int y = 0; y < fed.rows; ++y)
-    for (int x = 0; x < fed.cols; ++x) fed.at<float>(y, x) = resized.at<uchar>(y, x) ? mask_hole_value : 1 - mask_hole_value;
-  const int dims[] = {1, 1, input_height, input_width};
+  if (l.content == mask.size()) {
+    resized = mask;
+  } else {
+    cv::resize(mask, resized, l.content, 0, 0, mask.cols >= l.content.width ? cv::INTER_AREA : cv::INTER_NEAREST);
+  }
+  // Padding is never a hole.
+  cv::Mat fed(l.canvas, CV_32F, cv::Scalar(1 - mask_hole_value));
+  for (int y = 0; y < resized.rows; ++y)
+    for (int x = 0; x < resized.cols; ++x)
+      fed.at<float>(y + l.offset.y, x + l.offset.x) = resized.at<uchar>(y, x) ? mask_hole_value : 1 - mask_hole_value;
+  const int dims[] = {1, 1, l.canvas.height, l.canvas.width};
   return cv::Mat(4, dims, CV_32F, fed.data).clone();
 }
 
 cv::Mat ModelCard::ToMask(const cv::Mat& raw, cv::Size image_size) const {
   cv::Mat resized;
-  cv::resize(raw, resized, image_size, 0, 0, cv::INTER_LINEAR);
+  cv::resize(raw(LayoutFor(image_size).ContentIn(raw.size())), resized, image_size, 0, 0, cv::INTER_LINEAR);
   // sigmoid(l) > t  <=>  l > log(t / (1 - t))
   const double cut = mask_logits ? std::log(mask_threshold / (1 - mask_threshold)) : mask_threshold;
   cv::Mat mask = resized > cut;  // NaN compares false: outside
@@ -263,9 +419,10 @@ cv::Mat ModelCard::ToBgr(const cv::Mat& raw, int h, int w, cv::Size image_size) 
     planes.push_back(eight);
   }
   if (output_rgb) std::swap(planes[0], planes[2]);
-  cv::Mat bgr, resized;
-  cv::merge(planes, bgr);
-  if (bgr.size() == image_size) return bgr;
+  cv::Mat merged, resized;
+  cv::merge(planes, merged);
+  const cv::Mat bgr = merged(LayoutFor(image_size).ContentIn(merged.size()));
+  if (bgr.size() == image_size) return bgr.clone();
   cv::resize(bgr, resized, image_size, 0, 0, cv::INTER_LINEAR);
   return resized;
 }

@@ -3,6 +3,7 @@
 #include <array>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -22,7 +23,28 @@ enum class OutputKind {
 
 // How a box is written as 4 numbers, in the model input's pixel frame
 // (input_width x input_height), or divided by that size when normalised.
-enum class BoxFormat { kXyxy, kXywh, kCxcywh };
+// kCorners: the two corners as points, 1x2x2 ([x0, y0], [x1, y1]), with
+// labels 2 and 3 fed beside them, as SAM's prompt encoder takes a box.
+enum class BoxFormat { kXyxy, kXywh, kCxcywh, kCorners };
+
+// How the image becomes the model input (the canvas):
+//   stretch       to input_width x input_height;
+//   keep_aspect   scaled so both sides reach at least the input size (Depth Anything's "lower bound");
+//   long_side_pad scaled so the image fits the input size, padded right and bottom (SAM);
+//   letterbox     the same, centred;
+//   native        the image's own size, scaled down only to fit the input size (LaMa on a crop).
+// Every side is then rounded up to "multiple_of" (by padding the padded kinds, by scaling the others).
+enum class ResizeMode { kStretch, kKeepAspect, kLongSidePad, kLetterbox, kNative };
+
+// Where the image lands in the model input: content pixels are image pixels
+// scaled by (sx, sy) and shifted by `offset`; the rest of the canvas is padding.
+struct InputLayout {
+  double sx = 1, sy = 1;
+  cv::Point offset;
+  cv::Size content, canvas;
+  // The content's part of a map that covers the canvas at `map_size`.
+  cv::Rect ContentIn(cv::Size map_size) const;
+};
 
 // The JSON card that travels with a model and says how to feed it and read
 // its output, e.g.
@@ -43,8 +65,22 @@ enum class BoxFormat { kXyxy, kXywh, kCxcywh };
 //   "output": {"kind": "mask", "activation": "logits" | "probability", "threshold": 0.5}
 //   "output": {"kind": "image", "channel_order": "rgb", "scale": 1/pixel_scale, "shift": 0}
 //   "output": {"kind": "boxes", "boxes_name": "boxes", "scores_name": "scores", "min_score": 0.3}
-// An ONNX model may also be named by its card: "model": "sam_box.onnx"
-// (relative to the card's folder).
+// An ONNX or TorchScript model may also be named by its card: "model":
+// "sam_box.onnx" (relative to the card's folder).
+//
+// Real exports (docs: README "Models in-process"):
+//   "resize": "stretch" | "keep_aspect" | "long_side_pad" | "letterbox" | "native", "multiple_of": 14,
+//   "pad": "zero" | "reflect"  (padding of the padded kinds: zero after normalisation, or mirrored pixels),
+//   "inputs": ["image", "mask"]  (positional order of a TorchScript model's arguments, by name),
+//   "outputs": ["masks", "iou_predictions"]  (names for a tuple output, in order),
+//   "box_labels_name": "point_labels", "box_shape": [1, 1, 2, 2]  (SAM-family box prompts),
+//   "decoder": {"model": "decoder.pt", "inputs": [...], "outputs": [...]}  (SAM: the image is encoded
+//              once and the decoder runs per box on the encoder's outputs, fed by name),
+//   "crop_margin": 1.0  (inpainter: run on the hole's box grown by this many box sizes, not the image),
+//   "tokenizer": {"vocab": "vocab.json", "merges": "merges.txt", "context_length": 16, "pad_id": 0},
+//   "text_ids_name": "input_ids", "text_mask_name": "attention_mask",
+//   "output": {"kind": "mask", "masks_name": "masks", "select_by": "iou_predictions"}
+//   "output": {"kind": "boxes", "boxes_name": "pred_boxes", "scores_name": "logits", "activation": "logits"}
 struct ModelCard {
   int input_width = 0, input_height = 0;
   bool rgb = true;                 // channel order fed to the model
@@ -70,13 +106,33 @@ struct ModelCard {
   std::string boxes_name = "boxes", scores_name = "scores";
   double min_score = 0.3;
 
+  // Real exports: geometry, positional inputs and outputs, SAM's decoder,
+  // the inpainter's crop, the detector's tokenizer (see above).
+  ResizeMode resize = ResizeMode::kStretch;
+  int multiple_of = 1;
+  bool pad_reflect = false;
+  std::vector<std::string> inputs, outputs;
+  std::string box_labels_name;
+  std::vector<int> box_shape;
+  std::string decoder_path;
+  std::vector<std::string> decoder_inputs, decoder_outputs;
+  double crop_margin = 0;
+  std::string masks_name, select_by;
+  std::string vocab_path, merges_path;
+  int context_length = 16;
+  int64_t pad_id = 0;
+  std::string text_ids_name = "input_ids", text_mask_name = "attention_mask";
+  bool score_logits = false;  // detector scores are logits (a sigmoid first)
+
   // Parses and validates; `what` names the card in errors.
   static ModelCard FromJson(const nlohmann::json& j, const std::string& what);
   // Relative "model" paths resolve against the card's folder.
   static ModelCard Load(const std::filesystem::path& path);
 
-  // The NCHW float blob (1x3xHxW) for an 8-bit BGR image: resized to the
-  // input size, reordered, scaled and normalised.
+  // Where an image of `image_size` lands in the model input.
+  InputLayout LayoutFor(cv::Size image_size) const;
+  // The NCHW float blob (1x3xHxW) for an 8-bit BGR image: laid out as
+  // LayoutFor says, reordered, scaled and normalised.
   cv::Mat MakeInputBlob(const cv::Mat& bgr) const;
   // Raw HxW output -> CV_32F metres resized to `image_size`; non-finite,
   // non-positive or out-of-range depth becomes 0 (invalid).
@@ -86,14 +142,16 @@ struct ModelCard {
   bool IsDepth() const {
     return kind == OutputKind::kMetricDepth || kind == OutputKind::kInverseDepth || kind == OutputKind::kRelativeDepth;
   }
-  // Image-pixel box -> the 4 numbers fed to the model (1x4 CV_32F), and back.
+  // Image-pixel box -> the 4 numbers fed to the model (1x4 CV_32F, or
+  // box_shape), and back from 4 numbers.
   cv::Mat BoxToModel(const cv::Rect& box, cv::Size image_size) const;
   cv::Rect BoxFromModel(const float* v, cv::Size image_size) const;
   // Image-sized CV_8U mask (nonzero = fill) -> 1x1xHxW blob of
   // mask_hole_value / 1 - mask_hole_value at the input size.
   cv::Mat MakeMaskBlob(const cv::Mat& mask) const;
-  // Raw hxw mask output -> CV_8U 0/255 mask of `image_size` (the map is
-  // resized before the threshold, so edges stay smooth).
+  // Raw hxw mask output (over the canvas) -> CV_8U 0/255 mask of
+  // `image_size` (the content's part is resized before the threshold, so
+  // edges stay smooth).
   cv::Mat ToMask(const cv::Mat& raw, cv::Size image_size) const;
   // Raw 3xhxw image output (planar) -> CV_8UC3 BGR of `image_size`.
   cv::Mat ToBgr(const cv::Mat& raw_planar, int h, int w, cv::Size image_size) const;

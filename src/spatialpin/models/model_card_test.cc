@@ -177,5 +177,108 @@ TEST(ModelCard, ExampleCardsAndConfigParse) {
   EXPECT_EQ(config.reconstructor.options.kserve.max_attempts, 2);
 }
 
+ModelCard Sized(int w, int h, nlohmann::json extra) {
+  nlohmann::json j = {{"input_width", w}, {"input_height", h}, {"output", {{"kind", "mask"}}}};
+  j.update(extra);
+  return ModelCard::FromJson(j, "card");
+}
+
+TEST(ModelCardLayout, SamLongSidePadKeepsTheAspectAndPadsRightAndBottom) {
+  const ModelCard c = Sized(1024, 1024, {{"resize", "long_side_pad"}});
+  const InputLayout l = c.LayoutFor(cv::Size(640, 480));
+  EXPECT_EQ(l.content, cv::Size(1024, 768));
+  EXPECT_EQ(l.canvas, cv::Size(1024, 1024));
+  EXPECT_EQ(l.offset, cv::Point(0, 0));
+  // A 256x256 mask over the canvas: the top 192 rows are the image.
+  EXPECT_EQ(l.ContentIn(cv::Size(256, 256)), cv::Rect(0, 0, 256, 192));
+  // Boxes go through the same scale, and back.
+  const cv::Mat v = c.BoxToModel(cv::Rect(100, 50, 200, 100), cv::Size(640, 480));
+  EXPECT_FLOAT_EQ(v.ptr<float>()[0], 160);
+  EXPECT_FLOAT_EQ(v.ptr<float>()[3], 240);
+  EXPECT_EQ(c.BoxFromModel(v.ptr<float>(), cv::Size(640, 480)), cv::Rect(100, 50, 200, 100));
+  const cv::Mat blob = c.MakeInputBlob(cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(255)));
+  EXPECT_EQ(blob.size[2], 1024);
+  EXPECT_FLOAT_EQ(blob.ptr<float>()[1023 * 1024], 0);  // padding: zero after normalisation
+  EXPECT_FLOAT_EQ(blob.ptr<float>()[0], 1);
+}
+
+TEST(ModelCardLayout, LetterboxCentresAndMultiplesRoundUp) {
+  const ModelCard c = Sized(100, 100, {{"resize", "letterbox"}, {"multiple_of", 8}});
+  const InputLayout l = c.LayoutFor(cv::Size(200, 100));
+  EXPECT_EQ(l.canvas, cv::Size(104, 104));
+  EXPECT_EQ(l.content, cv::Size(100, 50));
+  EXPECT_EQ(l.offset, cv::Point(2, 27));
+  const cv::Mat v = ModelCard::FromJson({{"input_width", 100}, {"input_height", 100}, {"resize", "letterbox"},
+                                         {"box_format", "cxcywh"}, {"box_normalized", true},
+                                         {"output", {{"kind", "boxes"}}}},
+                                        "card")
+                        .BoxToModel(cv::Rect(0, 0, 200, 100), cv::Size(200, 100));
+  EXPECT_FLOAT_EQ(v.ptr<float>()[1], 0.5f);
+  EXPECT_FLOAT_EQ(v.ptr<float>()[3], 0.5f);
+}
+
+TEST(ModelCardLayout, KeepAspectReachesTheInputSizeInMultiplesOf14) {
+  const ModelCard c = Sized(518, 518, {{"resize", "keep_aspect"}, {"multiple_of", 14}});
+  const InputLayout l = c.LayoutFor(cv::Size(640, 480));
+  EXPECT_EQ(l.canvas, cv::Size(700, 518));  // 690.7 rounded up to a multiple of 14
+  EXPECT_EQ(l.ContentIn(cv::Size(700, 518)), cv::Rect(0, 0, 700, 518));
+}
+
+TEST(ModelCardLayout, NativeKeepsSmallImagesAndShrinksLargeOnes) {
+  const ModelCard c = Sized(512, 512, {{"resize", "native"}, {"multiple_of", 8}, {"pad", "reflect"}});
+  EXPECT_EQ(c.LayoutFor(cv::Size(301, 205)).canvas, cv::Size(304, 208));
+  EXPECT_EQ(c.LayoutFor(cv::Size(301, 205)).content, cv::Size(301, 205));
+  EXPECT_EQ(c.LayoutFor(cv::Size(1024, 600)).content, cv::Size(512, 300));
+  // Reflect padding mirrors pixels; the mask's padding is never a hole.
+  cv::Mat bgr(5, 6, CV_8UC3, cv::Scalar::all(0));
+  bgr.at<cv::Vec3b>(3, 4) = cv::Vec3b(255, 255, 255);
+  const cv::Mat blob = c.MakeInputBlob(bgr);  // 8x8: row 5 mirrors row 3, column 6 column 4
+  EXPECT_FLOAT_EQ(blob.ptr<float>()[3 * 8 + 4], 1);
+  EXPECT_FLOAT_EQ(blob.ptr<float>()[5 * 8 + 4], 1);
+  EXPECT_FLOAT_EQ(blob.ptr<float>()[3 * 8 + 6], 1);
+  EXPECT_FLOAT_EQ(blob.ptr<float>()[4 * 8 + 4], 0);
+  const cv::Mat hole = c.MakeMaskBlob(cv::Mat(5, 6, CV_8U, cv::Scalar(255)));
+  EXPECT_FLOAT_EQ(hole.ptr<float>()[0], 1);
+  EXPECT_FLOAT_EQ(hole.ptr<float>()[7 * 8 + 7], 0);
+}
+
+TEST(ModelCardLayout, RealExportFieldsParseAndBadOnesNameTheField) {
+  const ModelCard c = ModelCard::FromJson(
+      {{"input_width", 1024}, {"input_height", 1024}, {"inputs", {"batched_images", "batched_points", "batched_point_labels"}},
+       {"box_format", "corners"}, {"box_shape", {1, 1, 2, 2}}, {"box_labels_name", "batched_point_labels"},
+       {"outputs", {"masks", "iou"}}, {"output", {{"kind", "mask"}, {"select_by", "iou"}}}},
+      "card");
+  EXPECT_EQ(c.inputs.size(), 3u);
+  EXPECT_EQ(c.BoxToModel(cv::Rect(0, 0, 10, 10), cv::Size(1024, 1024)).dims, 4);
+  const auto fails = [](nlohmann::json extra, const std::string& needle) {
+    try {
+      Sized(8, 8, extra);
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      return;
+    }
+    ADD_FAILURE() << "no error for " << extra.dump();
+  };
+  fails({{"resize", "crop"}}, "card: \"resize\" must be");
+  fails({{"multiple_of", 0}}, "\"multiple_of\"");
+  fails({{"inputs", {"a", 3}}}, "\"inputs\" must be a non-empty array of names");
+  fails({{"box_shape", {3}}}, "\"box_shape\"");
+  fails({{"decoder", {{"inputs", {"x"}}}}}, "\"decoder\": \"model\" must name");
+  fails({{"tokenizer", {{"vocab", "v.json"}}}}, "\"tokenizer\": \"vocab\" and \"merges\"");
+  fails({{"pad", "edge"}}, "\"pad\"");
+}
+
+TEST(ModelCardLayout, EfficientSamExampleCardFeedsItsPublishedInterface) {
+  const ModelCard c = ModelCard::Load(std::filesystem::path(SPATIALPIN_SOURCE_DIR) / "examples/torchscript/efficient_sam_vitt.json");
+  EXPECT_EQ(c.inputs, (std::vector<std::string>{"image", "batched_points", "batched_point_labels"}));
+  const cv::Mat points = c.BoxToModel(cv::Rect(10, 20, 30, 40), cv::Size(640, 480));  // fed at its own size
+  ASSERT_EQ(points.dims, 4);
+  EXPECT_EQ(points.size[3], 2);
+  EXPECT_FLOAT_EQ(points.ptr<float>()[2], 40);
+  EXPECT_FLOAT_EQ(points.ptr<float>()[3], 60);
+  EXPECT_EQ(c.select_by, "iou");
+  EXPECT_NE(c.model_path.find("examples/torchscript/efficient_sam_vitt_torchscript.pt"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace spatialpin

@@ -39,6 +39,11 @@ BackendChoice ParseChoice(const nlohmann::json& j, const std::filesystem::path& 
     k.timeout_s = Positive(j, "timeout_s", k.timeout_s, what);
     k.connect_timeout_s = Positive(j, "connect_timeout_s", k.connect_timeout_s, what);
     k.backoff_s = Positive(j, "backoff_s", k.backoff_s, what);
+    if (j.contains("threads")) {
+      if (!j["threads"].is_number_integer() || j["threads"].get<int>() < 1 || j["threads"].get<int>() > 256)
+        throw Error(what + ": \"threads\" must be an integer in [1, 256]");
+      c.options.threads = j["threads"].get<int>();
+    }
     if (j.contains("max_attempts")) {
       if (!j["max_attempts"].is_number_integer() || j["max_attempts"].get<int>() < 1)
         throw Error(what + ": \"max_attempts\" must be an integer >= 1");
@@ -48,7 +53,7 @@ BackendChoice ParseChoice(const nlohmann::json& j, const std::filesystem::path& 
     throw Error(what + ": expected a backend spec string or an object with a \"backend\" string");
   }
   const BackendSpec b = ParseBackendSpec(c.spec, what, plain_names);  // fail at load, not at first use
-  if (b.kind == "onnx") c.spec = "onnx:" + Resolve(b.path, base_dir);
+  if (b.kind == "onnx" || b.kind == "torchscript") c.spec = b.kind + ":" + Resolve(b.path, base_dir);
   return c;
 }
 

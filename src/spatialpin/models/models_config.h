@@ -22,8 +22,9 @@ struct BackendChoice {
 //    "segmenter": "onnx:cards/sam_box.json", "detector": "kserve:http://127.0.0.1:8000#owlvit",
 //    "inpainter": "kserve:http://127.0.0.1:8000#lama", "reconstructor": "http:http://127.0.0.1:9000/mesh"}
 // Each entry is a spec string or an object with "backend" and optional
-// "card", "timeout_s", "connect_timeout_s", "max_attempts", "backoff_s".
-// Relative onnx: paths and cards are resolved against `base_dir`.
+// "card", "timeout_s", "connect_timeout_s", "max_attempts", "backoff_s",
+// "threads" (torchscript: LibTorch's thread count).
+// Relative onnx: and torchscript: paths and cards are resolved against `base_dir`.
 struct ModelsConfig {
   BackendChoice depth{"sensor", {}};
   BackendChoice intrinsics{"given", {}};

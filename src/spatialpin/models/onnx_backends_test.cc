@@ -5,6 +5,7 @@
 
 #include "spatialpin/util/expect_error_test.h"
 
+#include "spatialpin/models/backends/model_runner.h"
 #include "spatialpin/models/depth_estimator.h"
 #include "spatialpin/models/intrinsics_estimator.h"
 #include "spatialpin/util/error.h"
@@ -102,6 +103,51 @@ TEST(GivenIntrinsics, FixedFovAndGivenCamera) {
   EXPECT_DOUBLE_EQ(given->Estimate(in).fy, in.given->fy);
   in.given = PinholeCamera::FromVerticalFov(1.0, 80, 60);
   EXPECT_NE(ErrorOf([&] { given->Estimate(in); }).find("80x60"), std::string::npos);
+}
+
+// OpenCV 4.6 fuses the scale into a MatMul of two variable inputs and drops
+// it (SAM's attn / sqrt(c)); with fusion off the graph computes what it says.
+TEST(OnnxRunner, ScaleAfterMatMulOfTwoInputsIsNotDropped) {
+  const ModelCard card = ModelCard::Load(kData / "attention_scale.json");
+  OnnxRunner runner((kData / "attention_scale.onnx").string(), card);
+  cv::Mat bgr(12, 16, CV_8UC3);
+  cv::randu(bgr, 0, 255);
+  const cv::Mat raw = runner.Run(bgr);
+  ASSERT_EQ(raw.total(), 9u);
+  const cv::Mat blob = card.MakeInputBlob(bgr);
+  const cv::Mat x(3, 12 * 16, CV_32F, const_cast<float*>(blob.ptr<float>()));
+  const cv::Mat gram = x * x.t() / 4;
+  for (int i = 0; i < 9; ++i) EXPECT_NEAR(raw.ptr<float>()[i], gram.ptr<float>()[i], 1e-4 * std::abs(gram.ptr<float>()[i]));
+}
+
+TEST(OnnxRunner, LoadFailureNamesNodeAndOpAndTheTorchScriptBackend) {
+  const std::string e = ErrorOf([] { MakeDepthEstimator(Spec("unsupported_op.onnx")); });
+  EXPECT_NE(e.find("unsupported_op.onnx"), std::string::npos) << e;
+  EXPECT_NE(e.find("Trilu"), std::string::npos) << e;
+  EXPECT_NE(e.find("causal_mask"), std::string::npos) << e;
+  EXPECT_NE(e.find("the torchscript: backend runs such models"), std::string::npos) << e;
+}
+
+TEST(OnnxRunner, RunFailureNamesTheFailingNodeNotTheInputSize) {
+  // The graph reshapes to 3x192 (its 16x12 input); a card feeding 32x24 breaks that Reshape.
+  ModelCard card = ModelCard::Load(kData / "attention_scale.json");
+  card.input_width = 32, card.input_height = 24;
+  OnnxRunner runner((kData / "attention_scale.onnx").string(), card);
+  const std::string e = ErrorOf([&] { runner.Run(cv::Mat(24, 32, CV_8UC3, cv::Scalar::all(3))); });
+  EXPECT_NE(e.find("OpenCV DNN failed at node"), std::string::npos) << e;
+  EXPECT_NE(e.find("(op Reshape)"), std::string::npos) << e;
+  EXPECT_NE(e.find("1x3x24x32 input"), std::string::npos) << e;
+  EXPECT_NE(e.find("torchscript:"), std::string::npos) << e;
+}
+
+TEST(OnnxRunner, IntegerInputsAreRefusedNamingTheTorchScriptBackend) {
+  const ModelCard card = ModelCard::Load(kData / "attention_scale.json");
+  OnnxRunner runner((kData / "attention_scale.onnx").string(), card);
+  const std::string e = ErrorOf([&] {
+    runner.Run(cv::Mat(12, 16, CV_8UC3, cv::Scalar::all(3)), {{"input_ids", cv::Mat(1, 4, CV_32S), BlobType::kInt64}});
+  });
+  EXPECT_NE(e.find("input \"input_ids\" is int64"), std::string::npos) << e;
+  EXPECT_NE(e.find("torchscript:"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -13,10 +13,12 @@ std::unique_ptr<Segmenter> MakeSegmenter(const std::string& spec, const ModelOpt
   const BackendSpec b = ParseBackendSpec(spec, "--segmenter", {"box-depth", "grabcut"});
   if (b.kind == "box-depth") return std::make_unique<BoxDepthSegmenter>();
   if (b.kind == "grabcut") return std::make_unique<GrabCutSegmenter>();
-  if (b.kind == "onnx" || b.kind == "kserve")
-    return std::make_unique<ModelSegmenter>(
-        MakeModelRunner(spec, "--segmenter", options.card_path, {{"kind", "mask"}}, options.kserve));
-  throw Error(fmt::format("--segmenter \"{}\": expected files, box-depth, grabcut, onnx:MODEL or kserve:URL#MODEL", spec));
+  if (b.kind == "onnx" || b.kind == "torchscript" || b.kind == "kserve") {
+    auto runner = MakeModelRunner(spec, "--segmenter", options.card_path, {{"kind", "mask"}}, options.kserve, options.threads);
+    auto decoder = MakeDecoderRunner(runner->card(), options.threads);
+    return std::make_unique<ModelSegmenter>(std::move(runner), std::move(decoder));
+  }
+  throw Error(fmt::format("--segmenter \"{}\": expected files, box-depth, grabcut, onnx:MODEL, torchscript:MODEL or kserve:URL#MODEL", spec));
 }
 
 }  // namespace spatialpin

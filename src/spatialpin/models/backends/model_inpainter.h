@@ -11,7 +11,9 @@ namespace spatialpin {
 // server: the image and the hole mask (the card's mask_hole_value marks the
 // hole) in, a 1x3xhxw image out, read back with the card's output scale,
 // shift and channel order, resized to the image. Only the masked pixels take
-// the model's values; every other pixel is the input's.
+// the model's values; every other pixel is the input's. With the card's
+// crop_margin the model runs on the hole's surroundings only (big-lama on a
+// crop: "resize": "native", "multiple_of": 8).
 class ModelInpainter : public Inpainter {
  public:
   // Throws naming the model when its card's output kind is not "image".

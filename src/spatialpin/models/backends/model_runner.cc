@@ -5,31 +5,90 @@
 #include <fmt/format.h>
 
 #include "spatialpin/models/backend_spec.h"
+#include "spatialpin/models/backends/torch_runner.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
+namespace {
+
+constexpr const char* kTorchHint =
+    "the torchscript: backend runs such models (export with torch.jit.trace; README \"Models in-process\")";
+
+// OpenCV's message without its "OpenCV(4.6.0) /path/file.cpp:123: error: (-2:...)" preamble.
+std::string OpenCvWhy(const cv::Exception& e) { return e.err.empty() ? e.what() : e.err; }
+
+}  // namespace
+
+const cv::Mat& BlobNamed(const std::vector<NamedBlob>& blobs, const std::string& name, const std::string& what) {
+  for (const NamedBlob& b : blobs)
+    if (name.empty() || b.name == name) return b.blob;
+  std::string have;
+  for (const NamedBlob& b : blobs) have += (have.empty() ? "" : ", ") + b.name;
+  throw Error(fmt::format("{}: no output \"{}\" (the model returns: {})", what, name, have.empty() ? "nothing" : have));
+}
+
+std::vector<NamedBlob> ModelRunner::RunAll(const cv::Mat& bgr, const std::vector<NamedBlob>& extra) const {
+  return {{card_.output_name.empty() ? "output0" : card_.output_name, Run(bgr, extra)}};
+}
 
 OnnxRunner::OnnxRunner(const std::string& path, ModelCard card) : ModelRunner(std::move(card)), path_(path) {
   if (!std::filesystem::is_regular_file(path)) throw Error(fmt::format("{}: no such file", Name()));
   try {
     net_ = cv::dnn::readNetFromONNX(path);
   } catch (const cv::Exception& e) {
-    throw Error(fmt::format("{}: cannot load (corrupt file or an op OpenCV DNN lacks): {}", Name(), e.what()));
+    // OpenCV names the node and its op type ("onnx_node!/Expand ... of type Expand").
+    throw Error(fmt::format("{}: OpenCV DNN cannot load it (a corrupt file, or an op or node it lacks: {}); {}", Name(),
+                            OpenCvWhy(e), kTorchHint));
   }
   if (net_.empty()) throw Error(fmt::format("{}: OpenCV DNN read an empty network", Name()));
+  // Layer fusion silently drops a scalar Mul/Div/Add, ReLU or Sigmoid after a
+  // MatMul of two variable inputs (measured with OpenCV 4.6): never fuse.
+  net_.enableFusion(false);
+}
+
+std::string OnnxRunner::FailingLayer(const std::vector<NamedBlob>& fed) const {
+  // OpenCV allocates the whole net before any forward, so a failure is
+  // found by shape inference, layer by layer in topological order: each
+  // layer's shapes are computed from its own inputs only, so the first layer
+  // whose inference throws is where the graph breaks.
+  const auto input_layer = net_.getLayer(0);
+  std::vector<cv::dnn::MatShape> input_shapes(fed.size());
+  for (const NamedBlob& b : fed) {
+    const int index = fed.size() == 1 ? 0 : input_layer->outputNameToIndex(b.name);
+    if (index < 0 || index >= int(fed.size())) return "";
+    input_shapes[index] = cv::dnn::MatShape(b.blob.size.p, b.blob.size.p + b.blob.dims);
+  }
+  for (const std::string& name : net_.getLayerNames()) {
+    std::vector<cv::dnn::MatShape> in, out;
+    try {
+      net_.getLayerShapes(input_shapes, net_.getLayerId(name), in, out);
+    } catch (const cv::Exception&) {
+      return fmt::format("node \"{}\" (op {})", name, net_.getLayer(name)->type);
+    }
+  }
+  return "";
 }
 
 cv::Mat OnnxRunner::Run(const cv::Mat& bgr, const std::vector<NamedBlob>& extra) const {
   const cv::Mat blob = card_.MakeInputBlob(bgr);
+  for (const NamedBlob& b : extra)
+    if (b.type != BlobType::kFloat32)
+      throw Error(fmt::format("{}: input \"{}\" is {}; OpenCV DNN feeds float inputs only; {}", Name(), b.name,
+                              b.type == BlobType::kInt64 ? "int64" : "bool", kTorchHint));
   std::lock_guard<std::mutex> lock(mutex_);
+  // With several inputs OpenCV needs every name; the image's defaults to "image".
+  const std::string input_name = extra.empty() || !card_.input_name.empty() ? card_.input_name : "image";
   try {
-    // With several inputs OpenCV needs every name; the image's defaults to "image".
-    net_.setInput(blob, extra.empty() || !card_.input_name.empty() ? card_.input_name : "image");
+    net_.setInput(blob, input_name);
     for (const NamedBlob& b : extra) net_.setInput(b.blob, b.name);
     return net_.forward(card_.output_name).clone();
   } catch (const cv::Exception& e) {
-    throw Error(fmt::format("{}: inference failed on a {}x{} input (does the card's input size fit the model?): {}",
-                            Name(), card_.input_width, card_.input_height, e.what()));
+    std::vector<NamedBlob> fed = {{input_name, blob}};
+    fed.insert(fed.end(), extra.begin(), extra.end());
+    const std::string layer = FailingLayer(fed);
+    throw Error(fmt::format("{}: OpenCV DNN failed at {} on a {}x{}x{}x{} input (the card's input size): {}; {}", Name(),
+                            layer.empty() ? "an unknown layer" : layer, blob.size[0], blob.size[1], blob.size[2],
+                            blob.size[3], OpenCvWhy(e), kTorchHint));
   }
 }
 
@@ -78,17 +137,21 @@ ModelCard KServeCard(const KServeClient& client, const KServeModelInfo& info, co
 
 std::unique_ptr<ModelRunner> MakeModelRunner(const std::string& spec, const std::string& what,
                                              const std::string& card_path, const nlohmann::json& default_output,
-                                             const KServeOptions& options) {
+                                             const KServeOptions& options, int threads) {
   const BackendSpec b = ParseBackendSpec(spec, what);
-  if (b.kind == "onnx") {
+  if (b.kind == "onnx" || b.kind == "torchscript") {
+    std::string model = b.path;
+    ModelCard card;
     if (std::filesystem::path(b.path).extension() == ".json") {
-      const ModelCard card = ModelCard::Load(b.path);
+      card = ModelCard::Load(b.path);
       if (card.model_path.empty())
         throw Error(fmt::format("{} \"{}\": the card names no \"model\" file", what, spec));
-      return std::make_unique<OnnxRunner>(card.model_path, card);
+      model = card.model_path;
+    } else {
+      card = ModelCard::Load(card_path.empty() ? CardPathFor(b.path) : std::filesystem::path(card_path));
     }
-    const ModelCard card = ModelCard::Load(card_path.empty() ? CardPathFor(b.path) : std::filesystem::path(card_path));
-    return std::make_unique<OnnxRunner>(b.path, card);
+    if (b.kind == "torchscript") return std::make_unique<TorchRunner>(model, card, threads);
+    return std::make_unique<OnnxRunner>(model, card);
   }
   if (b.kind != "kserve") throw Error(fmt::format("{} \"{}\": not a model backend", what, spec));
   KServeClient client(b.url, b.model, options);
@@ -97,6 +160,18 @@ std::unique_ptr<ModelRunner> MakeModelRunner(const std::string& spec, const std:
   if (card.output_name.empty()) card.output_name = info.output_name;
   const std::string input = card.input_name.empty() ? info.input_name : card.input_name;
   return std::make_unique<KServeRunner>(std::move(client), std::move(card), input);
+}
+
+std::unique_ptr<ModelRunner> MakeDecoderRunner(const ModelCard& card, int threads) {
+  if (card.decoder_path.empty()) return nullptr;
+  ModelCard decoder = card;
+  decoder.model_path = card.decoder_path;
+  decoder.inputs = card.decoder_inputs;
+  decoder.outputs = card.decoder_outputs;
+  decoder.input_name = decoder.output_name = "";
+  if (std::filesystem::path(card.decoder_path).extension() == ".onnx")
+    return std::make_unique<OnnxRunner>(card.decoder_path, decoder);
+  return std::make_unique<TorchRunner>(card.decoder_path, decoder, threads);
 }
 
 }  // namespace spatialpin
