@@ -26,8 +26,10 @@ class BoxDetector {
   virtual std::vector<Detection> Detect(const cv::Mat& bgr, const std::string& text) const = 0;
 };
 
-// `spec` is kserve:URL#MODEL (a detector taking the image and a BYTES text
-// input; README "Perception backends" has the tensor contract). The card
+// `spec` is torchscript:MODEL|CARD.json (in-process, OWL-ViT's contract:
+// token ids from the card's CLIP tokenizer files; ModelDetector) or
+// kserve:URL#MODEL (a detector taking the image and a BYTES text input;
+// README "Perception backends" has the tensor contract). A KServe card
 // (options.card_path) is optional: without one the input size comes from the
 // server's metadata and boxes are xyxy in model-input pixels.
 std::unique_ptr<BoxDetector> MakeBoxDetector(const std::string& spec, const ModelOptions& options = {});

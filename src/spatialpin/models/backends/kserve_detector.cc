@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "spatialpin/models/backend_spec.h"
+#include "spatialpin/models/backends/model_detector.h"
 #include "spatialpin/models/backends/model_runner.h"
 #include "spatialpin/util/error.h"
 
@@ -89,8 +90,17 @@ std::vector<Detection> KServeDetector::Detect(const cv::Mat& bgr, const std::str
 
 std::unique_ptr<BoxDetector> MakeBoxDetector(const std::string& spec, const ModelOptions& options) {
   const BackendSpec b = ParseBackendSpec(spec, "--detector", {});
+  if (b.kind == "torchscript")
+    return std::make_unique<ModelDetector>(
+        MakeModelRunner(spec, "--detector", options.card_path, {}, options.kserve, options.threads));
+  if (b.kind == "onnx")
+    throw Error(fmt::format("--detector \"{}\": OpenCV DNN cannot feed a detector's int64 token ids nor load "
+                            "OWL-ViT's graph; export it to TorchScript and use torchscript:MODEL",
+                            spec));
   if (b.kind != "kserve")
-    throw Error(fmt::format("--detector \"{}\": expected kserve:URL#MODEL (a text-prompted box detector)", spec));
+    throw Error(fmt::format("--detector \"{}\": expected torchscript:MODEL or kserve:URL#MODEL (a text-prompted box "
+                            "detector)",
+                            spec));
   return std::make_unique<KServeDetector>(b.url, b.model, options);
 }
 
