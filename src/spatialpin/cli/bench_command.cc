@@ -28,6 +28,7 @@ bench::BenchRegistry AllStages() {
   bench::RegisterSceneBenchStages(registry);
   bench::RegisterSynthBenchStages(registry);
   bench::RegisterPlanBenchStages(registry);
+  bench::RegisterModelBenchStages(registry);
   return registry;
 }
 
@@ -55,7 +56,8 @@ void RegisterBenchCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "bench", "Time the core stages on fixed inputs (one core) and print per-stage median, min and p90 wall times");
   cmd->add_flag("--json", options->json, "Print JSON instead of a table");
-  cmd->add_option("--stage", options->stages, "Run only these stages (repeatable); default: all")
+  cmd->add_option("--stage", options->stages, "Run only these stages (repeatable); default: all. The models.* stages exist when "
+                  "$SPATIALPIN_BENCH_MODELS names a folder written by scripts/make_torch_models.py --full")
       ->type_name("NAME");
   cmd->add_option("--repeat", options->repeat, "Timed repetitions per stage, after one warm-up run")
       ->capture_default_str();

@@ -11,5 +11,8 @@ void RegisterGeometryBenchStages(BenchRegistry& registry);  // geometry.*
 void RegisterSceneBenchStages(BenchRegistry& registry);     // scene.*
 void RegisterSynthBenchStages(BenchRegistry& registry);     // synth.*
 void RegisterPlanBenchStages(BenchRegistry& registry);      // plan.*
+// models.*: full-size model shapes from $SPATIALPIN_BENCH_MODELS (written by
+// scripts/make_torch_models.py --full DIR); none when it is unset.
+void RegisterModelBenchStages(BenchRegistry& registry);
 
 }  // namespace spatialpin::bench
