@@ -31,6 +31,7 @@ struct ModelOptions {
   // depth in metres, or vertical FOV in degrees).
   std::string card_path;
   KServeOptions kserve;  // timeouts and retries for kserve: specs
+  int threads = 0;       // torchscript: LibTorch's intra-op threads (0: its default, one per core)
 };
 
 // How to reach a VLM. Empty strings fall back to the environment:

@@ -22,7 +22,7 @@ namespace spatialpin {
 // a bad name or a missing model fails before any image is processed, with a
 // message naming the flag or setting that provides it.
 
-// `spec` is sensor | onnx:PATH | kserve:URL#MODEL. Model backends load (ONNX)
+// `spec` is sensor | onnx:PATH | torchscript:PATH | kserve:URL#MODEL (PATH a model or its .json card). Model backends load (ONNX)
 // or query the server's metadata (KServe) here, so a bad model or a server
 // that is down fails before any image is processed.
 std::unique_ptr<DepthEstimator> MakeDepthEstimator(const std::string& spec, const ModelOptions& options = {});
@@ -40,8 +40,10 @@ std::unique_ptr<IntrinsicsEstimator> MakeIntrinsicsEstimator(const std::string& 
 // segmenter: the frame already has them.)
 std::unique_ptr<Segmenter> MakeSegmenter(const std::string& spec, const ModelOptions& options = {});
 
-// `spec` is kserve:URL#MODEL (a detector taking the image and a BYTES text
-// input; README "Perception backends" has the tensor contract). The card
+// `spec` is torchscript:MODEL|CARD.json (in-process, OWL-ViT's contract:
+// token ids from the card's CLIP tokenizer files; ModelDetector) or
+// kserve:URL#MODEL (a detector taking the image and a BYTES text input;
+// README "Perception backends" has the tensor contract). A KServe card
 // (options.card_path) is optional: without one the input size comes from the
 // server's metadata and boxes are xyxy in model-input pixels.
 std::unique_ptr<BoxDetector> MakeBoxDetector(const std::string& spec, const ModelOptions& options = {});
