@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "spatialpin/cli/commands.h"
+#include "spatialpin/eval/real/perception_eval.h"
 #include "spatialpin/eval/scene_eval/scene_eval.h"
 #include "spatialpin/util/error.h"
 
@@ -49,6 +50,30 @@ void RegisterEvalSceneCommand(CLI::App& eval) {
   });
 }
 
+void RegisterEvalPerceptionCommand(CLI::App& eval) {
+  struct Args {
+    std::string table, src;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = eval.add_subcommand(
+      "perception",
+      "The real RGB-D perception tables (Markdown) from a shared real-frame source folder: masks (YCB-V mask IoU "
+      "from tight, loose and 3D-box-projection boxes per segmenter), lift (YCB-V depth-lift centre and size error), "
+      "proposals (YCB-V objects found without boxes), sun (SUN RGB-D sizes and distances in the paper's ranges)");
+  cmd->add_option("table", args->table, "masks | lift | proposals | sun")
+      ->required()
+      ->check(CLI::IsMember({"masks", "lift", "proposals", "sun"}));
+  cmd->add_option("src", args->src, "Source folder, e.g. ../shared/data/real/ycbv-scene50-im629")->required();
+  cmd->callback([args] {
+    std::string text;
+    if (args->table == "masks") text = real::YcbvMaskTable(args->src);
+    if (args->table == "lift") text = real::YcbvLiftTable(args->src);
+    if (args->table == "proposals") text = real::YcbvProposalTable(args->src);
+    if (args->table == "sun") text = real::SunrgbdTable(args->src);
+    std::printf("%s", text.c_str());
+  });
+}
+
 }  // namespace
 
 void RegisterEvalCommand(CLI::App& app) {
@@ -56,6 +81,7 @@ void RegisterEvalCommand(CLI::App& app) {
   eval->require_subcommand(1);
   RegisterEvalSceneCommand(*eval);
   RegisterEvalVqaCommand(*eval);
+  RegisterEvalPerceptionCommand(*eval);
 }
 
 }  // namespace spatialpin::cli

@@ -158,7 +158,7 @@ TEST_F(RunCommand, AnImageWithDepthAndCameraFilesRunsLikeItsFrame) {
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"rgb.png", "depth.png", "camera.json"})
     EXPECT_EQ(ReadFileBytes(out / "00_input" / "frame" / f), ReadFileBytes(Frame() / f)) << f;
-  // Without masks or a segmenter the scene has no objects, but every stage still runs.
+  // Without boxes the objects are found on the support plane; every stage still runs.
   EXPECT_TRUE(fs::exists(out / "report.html"));
   EXPECT_FALSE(fs::exists(out / "03_answers"));
 }

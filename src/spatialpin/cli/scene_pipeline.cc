@@ -14,6 +14,7 @@
 #include "spatialpin/reason/vlm_object_match.h"
 #include "spatialpin/scene/coarse3d.h"
 #include "spatialpin/scene/json_read.h"
+#include "spatialpin/scene/object_proposals.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::cli {
@@ -169,6 +170,20 @@ SceneResult ScenePipeline::Reconstruct(const fs::path& frame_dir, const ScenePro
   Frame& frame = *r.frame;
   const AblationSwitches sw = SwitchesFor(ablation_);
   r.conversation = StartConversation(frame.rgb);
+  if (NeedsObjectProposals(frame, !perception_.detector.spec.empty())) {
+    // No boxes: the objects standing on the support plane, named by the VLM
+    // from the numbered marks (set-of-marks) or "object <n>".
+    step("object proposals");
+    const std::vector<ObjectProposal> proposals = ProposeObjects(frame.rgb, frame.depth_m, *frame.camera);
+    std::vector<std::string> names;
+    if (r.conversation && !proposals.empty()) {
+      std::vector<cv::Mat> masks;
+      for (const ObjectProposal& p : proposals) masks.push_back(p.mask);
+      step("VLM regions");
+      names = r.conversation->NameMarkedRegions(DrawNumberedMarks(frame.rgb, masks), int(proposals.size()));
+    }
+    AdoptProposals(frame, proposals, names);
+  }
   if (r.conversation) {
     step("VLM objects");
     AttachVlmDescriptions(frame.objects, r.conversation->UnderstandObjects(frame.objects), sw);

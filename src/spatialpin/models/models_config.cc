@@ -65,7 +65,7 @@ ModelsConfig ModelsConfig::FromJson(const nlohmann::json& j, const std::filesyst
   };
   const Key keys[] = {{"depth", {"sensor"}, &c.depth},
                       {"intrinsics", {"given", "exif"}, &c.intrinsics},
-                      {"segmenter", {"files", "box-depth", "grabcut"}, &c.segmenter},
+                      {"segmenter", {"files", "rgbd", "box-depth", "grabcut"}, &c.segmenter},
                       {"inpainter", {"telea", "ns", "navier-stokes"}, &c.inpainter},
                       {"detector", {}, &c.detector},
                       {"reconstructor", {"auto", "file", "depth-lift"}, &c.reconstructor}};

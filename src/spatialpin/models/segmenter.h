@@ -3,6 +3,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -24,6 +26,9 @@ struct SegmentPrompt {
   // The support plane in camera coordinates, normal toward the camera; the
   // backend fits one itself when absent.
   std::optional<Plane> support_plane;
+  // The other objects' box prompts in the same image (id, box), for backends
+  // that assign contested pixels jointly; empty when unknown.
+  std::vector<std::pair<int, cv::Rect>> other_boxes;
 };
 
 // One object's mask in one image.

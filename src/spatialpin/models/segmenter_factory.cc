@@ -4,19 +4,21 @@
 #include "spatialpin/models/backends/box_depth_segmenter.h"
 #include "spatialpin/models/backends/grabcut_segmenter.h"
 #include "spatialpin/models/backends/model_segmenter.h"
+#include "spatialpin/models/backends/rgbd_segmenter.h"
 #include "spatialpin/models/segmenter.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
 
 std::unique_ptr<Segmenter> MakeSegmenter(const std::string& spec, const ModelOptions& options) {
-  const BackendSpec b = ParseBackendSpec(spec, "--segmenter", {"box-depth", "grabcut"});
+  const BackendSpec b = ParseBackendSpec(spec, "--segmenter", {"rgbd", "box-depth", "grabcut"});
+  if (b.kind == "rgbd") return std::make_unique<RgbdSegmenter>();
   if (b.kind == "box-depth") return std::make_unique<BoxDepthSegmenter>();
   if (b.kind == "grabcut") return std::make_unique<GrabCutSegmenter>();
   if (b.kind == "onnx" || b.kind == "kserve")
     return std::make_unique<ModelSegmenter>(
         MakeModelRunner(spec, "--segmenter", options.card_path, {{"kind", "mask"}}, options.kserve));
-  throw Error(fmt::format("--segmenter \"{}\": expected files, box-depth, grabcut, onnx:MODEL or kserve:URL#MODEL", spec));
+  throw Error(fmt::format("--segmenter \"{}\": expected files, rgbd, box-depth, grabcut, onnx:MODEL or kserve:URL#MODEL", spec));
 }
 
 }  // namespace spatialpin

@@ -154,7 +154,11 @@ TwoStepResult SegmentOcclusionFree(const TwoStepInput& input, const Segmenter& s
     ObjectSegmentation s;
     s.id = o.id;
     try {
-      s.occluded_mask = segmenter.Segment(input.bgr, prompt_for(o, input.depth_m, o.box));
+      SegmentPrompt prompt = prompt_for(o, input.depth_m, o.box);
+      // Step 1 sees every object, so contested pixels can be shared out.
+      for (const ObjectPrompt& other : input.objects)
+        if (&other != &o && other.box) prompt.other_boxes.emplace_back(other.id, *other.box);
+      s.occluded_mask = segmenter.Segment(input.bgr, prompt);
       if (s.occluded_mask.size() != input.bgr.size() || s.occluded_mask.type() != CV_8UC1) {
         throw Error(fmt::format("two-step segmentation: {} returned a mask of the wrong size or type for object {}",
                                 segmenter.Name(), o.id));

@@ -11,6 +11,8 @@ namespace spatialpin {
 // they run. Each names its prompt file (prompts/<stage>.txt, compiled into the
 // binary) and the VlmRequest::stage it sends.
 inline constexpr std::string_view kStageSystem = "system";              // the system message of every request
+// Set-of-marks naming of objects found without boxes (before "objects").
+inline constexpr std::string_view kStageRegions = "regions";            // name each numbered region
 inline constexpr std::string_view kStageObjects = "objects";            // objects understanding by constraining
 inline constexpr std::string_view kStageCanonicalize = "canonicalize";  // perspective canonicalization
 inline constexpr std::string_view kStageContext = "context";            // objects and spatial context understanding

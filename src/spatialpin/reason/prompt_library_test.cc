@@ -15,6 +15,7 @@ using spatialpin::testing::ErrorOf;
 // Each stage's placeholders, exactly: FillPrompt rejects both missing and unused ones.
 const std::map<std::string, std::map<std::string, std::string>> kStageValues = {
     {"system", {}},
+    {"regions", {{"count", "3"}, {"last", "2"}}},
     {"objects", {{"width", "640"}, {"height", "480"}}},
     {"canonicalize", {{"objects", "Object 0: mug"}, {"scene_size", "1 x 2 x 3"}, {"scene_extent", "width: ..."}}},
     {"context", {{"context", "Obj 0 (mug) spatial context: ..."}, {"max_words", "150"}}},
@@ -29,8 +30,8 @@ const std::map<std::string, std::map<std::string, std::string>> kStageValues = {
 
 TEST(PromptLibrary, EveryStageHasANonEmptyPromptCompiledIn) {
   EXPECT_THAT(PromptStages(), ::testing::UnorderedElementsAre("answer", "canonicalize", "context", "grasp", "motion", "objects",
-                                                         "system", "tasks"));
-  for (std::string_view stage : {kStageSystem, kStageObjects, kStageCanonicalize, kStageContext, kStageAnswer,
+                                                         "regions", "system", "tasks"));
+  for (std::string_view stage : {kStageSystem, kStageRegions, kStageObjects, kStageCanonicalize, kStageContext, kStageAnswer,
                                  kStageTasks, kStageMotion, kStageGrasp}) {
     const std::string_view text = PromptTemplate(stage);
     EXPECT_GT(text.size(), 100u) << stage;

@@ -5,6 +5,7 @@
 #include "spatialpin/models/vlm_image.h"
 #include "spatialpin/reason/context_text.h"
 #include "spatialpin/reason/prompt_library.h"
+#include "spatialpin/reason/region_names.h"
 #include "spatialpin/scene/axes_overlay.h"
 #include "spatialpin/util/error.h"
 
@@ -62,6 +63,22 @@ void VlmPipeline::Record(Step done, VlmMessage user, std::string reply) {
   history_.push_back(std::move(user));
   history_.push_back({"assistant", std::move(reply), {}});
   step_ = done;
+}
+
+std::vector<std::string> VlmPipeline::NameMarkedRegions(const cv::Mat& marked, int count) {
+  if (step_ != kStart || regions_named_)
+    throw Error("VLM pipeline: stage 'regions' cannot run now: it already ran, or a later stage did");
+  if (count < 1) throw Error("VLM stage 'regions': there are no regions to name");
+  VlmMessage user = UserTurn(FillPrompt(kStageRegions, {{"count", std::to_string(count)},
+                                                        {"last", std::to_string(count - 1)}}),
+                             {EncodeVlmImage(marked)});
+  std::string reply = Send(kStageRegions, user);
+  std::vector<std::string> names = ParseRegionNamesReply(reply, count);
+  image_sent_ = true;
+  history_.push_back(std::move(user));
+  history_.push_back({"assistant", std::move(reply), {}});
+  regions_named_ = true;
+  return names;
 }
 
 const std::vector<VlmObject>& VlmPipeline::UnderstandObjects(const std::vector<FrameObject>& known) {

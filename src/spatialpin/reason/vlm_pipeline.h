@@ -48,6 +48,13 @@ class VlmPipeline {
   // `bgr`: the input image, CV_8UC3 (sent as PNG). `vlm` must outlive this.
   VlmPipeline(const Vlm& vlm, const cv::Mat& bgr, const VlmPipelineOptions& options = {});
 
+  // Stage 0, only for objects found without boxes (set-of-marks prompting,
+  // "regions"): `marked` is the image with each region outlined and numbered
+  // 0..count-1 (DrawNumberedMarks). Returns the VLM's short name for each
+  // number, in order; a number the reply leaves out is "object <n>". Before
+  // stage 1, at most once; the marked image goes with it.
+  std::vector<std::string> NameMarkedRegions(const cv::Mat& marked, int count);
+
   // Stage 1. With object understanding ablated (no-2d) nothing is sent and
   // the objects are `known` (id -> index, name only); that list must then be
   // non-empty. Otherwise `known` is unused.
@@ -105,6 +112,7 @@ class VlmPipeline {
   AblationSwitches switches_;
   Step step_ = kStart;
   bool image_sent_ = false;
+  bool regions_named_ = false;
   std::vector<VlmMessage> history_;
   std::vector<VlmObject> objects_;
   std::optional<CanonicalizeReply> canonicalization_;

@@ -91,7 +91,38 @@ TriangleMesh DepthLift(const PinholeCamera& camera, const cv::Mat& mask, const c
   std::vector<Eigen::Vector3d> points = surface;
   points.insert(points.end(), rim.begin(), rim.end());
   const size_t n = points.size();
-  for (size_t i = 0; i < n; ++i) points.push_back(2.0 * center - points[i]);
+  if (opt.completion == DepthLiftOptions::Completion::kSupported && opt.support_plane_camera) {
+    const Eigen::Vector3d up = opt.support_plane_camera->head<3>();
+    const double offset = opt.support_plane_camera->w();
+    // The sensor saw nothing in front of q when the ray to q meets the
+    // surface at or before it, or has no depth, or leaves the image.
+    auto hidden = [&](const Eigen::Vector3d& q) {
+      if (q.z() <= 0) return false;
+      const Eigen::Vector2d uv = camera.Project(q);
+      const int u = static_cast<int>(std::lround(uv.x())), v = static_cast<int>(std::lround(uv.y()));
+      if (u < 0 || v < 0 || u >= depth_m.cols || v >= depth_m.rows) return true;
+      const float d = depth_m.at<float>(v, u);
+      return !(d > 0) || d <= q.z() + std::max(opt.outlier_floor_m / 3.0, 0.02 * q.z());
+    };
+    // Resting on the plane: the column under a point, if hidden all the way.
+    auto drop = [&](const Eigen::Vector3d& p) {
+      const double height = up.dot(p) + offset;
+      if (height <= 0) return;
+      for (double t : {0.25, 0.5, 0.75, 1.0})
+        if (!hidden(p - t * height * up)) return;
+      points.push_back(p - height * up);
+    };
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d p = points[i];
+      drop(p);
+      const Eigen::Vector3d mirrored = 2.0 * center - p;
+      if (!hidden(mirrored)) continue;
+      points.push_back(mirrored);
+      drop(mirrored);
+    }
+  } else {
+    for (size_t i = 0; i < n; ++i) points.push_back(2.0 * center - points[i]);
+  }
   if (opt.support_plane_camera) {
     const Eigen::Vector3d normal = opt.support_plane_camera->head<3>();
     const double offset = opt.support_plane_camera->w();

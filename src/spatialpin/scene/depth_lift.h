@@ -19,10 +19,22 @@ struct DepthLiftOptions {
   // side, offset): completed points that fall below it are moved onto it, as
   // nothing of a resting object is under the table.
   std::optional<Eigen::Vector4d> support_plane_camera;
+  // How the hidden side is completed (chosen by the measured size error on
+  // real frames, README "Real RGB-D perception"):
+  //   kCentral: central symmetry about the rim centre, clamped to the plane;
+  //   kSupported: with a support plane, the same mirrored points, and every
+  //     point dropped along gravity onto the plane (the object rests on it),
+  //     each kept only where the sensor's ray to it is blocked at or before
+  //     it (the visible surface, an occluder, no depth): where the ray saw
+  //     past it, nothing is there. Without a plane it is kCentral. (Mirroring
+  //     about the vertical axis instead measured worse: a leaning box is
+  //     centrally symmetric, not mirror symmetric about the vertical.)
+  enum class Completion { kCentral, kSupported };
+  Completion completion = Completion::kSupported;
 };
 
 // Reconstructs an object from its masked metric depth alone, in the camera
-// frame: the visible surface points, completed behind by central symmetry
+// frame: the visible surface points, completed behind (options.completion)
 // about the object's centre (estimated as the mean of the visible rim, the
 // points on the mask's border, which for a centrally symmetric body surround
 // its centre; each rim depth is first extrapolated to the true silhouette,

@@ -1,5 +1,6 @@
 #include "spatialpin/scene/perception.h"
 
+#include <algorithm>
 #include <memory>
 
 #include <fmt/format.h>
@@ -19,7 +20,16 @@ std::filesystem::path RgbPath(const Frame& frame) {
   return {};
 }
 
-std::unique_ptr<Segmenter> MakePromptedSegmenter(const PerceptionOptions& opt) {
+// A frame with depth and boxes but no masks of its own is segmented by
+// rgbd even when the segmenter is left at files: there is nothing to read.
+bool SegmentsByDefault(const Frame& frame) {
+  if (!frame.masks.empty() || frame.depth_m.empty() || !frame.camera) return false;
+  return std::any_of(frame.objects.begin(), frame.objects.end(), [](const FrameObject& o) { return o.box.has_value(); });
+}
+
+std::unique_ptr<Segmenter> MakePromptedSegmenter(const PerceptionOptions& opt, const Frame& frame) {
+  if (opt.segmenter.spec == "files" && opt.detector.spec.empty() && SegmentsByDefault(frame))
+    return MakeSegmenter("rgbd", opt.segmenter.options);
   if (opt.segmenter.spec == "files") {
     if (!opt.detector.spec.empty())
       throw Error("--detector needs a box-prompted --segmenter (box-depth, grabcut, onnx:…, kserve:…), not files");
@@ -44,7 +54,7 @@ PerceptionOptions PerceptionFromConfig(const ModelsConfig& config) {
 }
 
 std::optional<TwoStepResult> ApplyPerception(Frame& frame, const PerceptionOptions& opt) {
-  const std::unique_ptr<Segmenter> segmenter = MakePromptedSegmenter(opt);
+  const std::unique_ptr<Segmenter> segmenter = MakePromptedSegmenter(opt, frame);
   const std::unique_ptr<Inpainter> inpainter = MakeInpainter(opt.inpainter.spec, opt.inpainter.options);
   // "given" and "sensor" keep what LoadFrame read (already validated).
   const auto intrinsics = opt.intrinsics.spec == "given"
@@ -70,7 +80,9 @@ std::optional<TwoStepResult> ApplyPerception(Frame& frame, const PerceptionOptio
   if (input.objects.empty()) return std::nullopt;
   if (!opt.two_step) {
     for (const ObjectPrompt& p : input.objects) {
-      SegmentPrompt prompt{p.id, p.description, p.box, frame.depth_m, frame.camera, std::nullopt};
+      SegmentPrompt prompt{p.id, p.description, p.box, frame.depth_m, frame.camera, std::nullopt, {}};
+      for (const ObjectPrompt& other : input.objects)
+        if (other.id != p.id && other.box) prompt.other_boxes.emplace_back(other.id, *other.box);
       try {
         frame.masks[p.id] = segmenter->Segment(frame.rgb, prompt);
       } catch (const Error& e) {

@@ -14,7 +14,9 @@ namespace spatialpin {
 struct PerceptionOptions {
   BackendChoice depth{"sensor", {}};       // sensor | onnx:… | kserve:URL#MODEL
   BackendChoice intrinsics{"given", {}};   // given | fov:DEG | exif | onnx:… | kserve:URL#MODEL
-  BackendChoice segmenter{"files", {}};    // files | box-depth | grabcut | onnx:… | kserve:URL#MODEL
+  // files | rgbd | box-depth | grabcut | onnx:… | kserve:URL#MODEL; files on
+  // a frame with depth and boxes but no masks means rgbd.
+  BackendChoice segmenter{"files", {}};
   BackendChoice inpainter{"telea", {}};    // telea | ns | onnx:… | kserve:URL#MODEL
   // Empty: box prompts from objects.json. kserve:URL#MODEL: text prompts,
   // each object's description (else name) detected as a box for the segmenter.

@@ -1,0 +1,56 @@
+// The rgbd segmenter, depth-lift's completion and the proposals on the real
+// YCB-V frame in ../shared/data/real/ (absent in a user's clone: the tests
+// then skip with a message). Thresholds sit a little under the figures of the
+// README's "Real RGB-D perception" tables, so a regression fails them.
+#include <filesystem>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "spatialpin/eval/real/perception_eval.h"
+#include "spatialpin/eval/real/ycbv_import.h"
+#include "spatialpin/eval/segmentation_eval/segmentation_eval.h"
+#include "spatialpin/models/backends/rgbd_segmenter.h"
+
+namespace spatialpin {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+fs::path Ycbv() { return fs::path(SPATIALPIN_SOURCE_DIR) / ".." / "shared" / "data" / "real" / "ycbv-scene50-im629"; }
+
+cv::Rect Grown(const cv::Rect& r) {
+  const int dx = int(std::lround(0.075 * r.width)), dy = int(std::lround(0.075 * r.height));
+  return cv::Rect(r.x - dx, r.y - dy, r.width + 2 * dx, r.height + 2 * dy) & cv::Rect(0, 0, 640, 480);
+}
+
+TEST(PerceptionReal, RgbdSegmentsTheYcbvObjectsFromLooseBoxes) {
+  if (!fs::exists(Ycbv())) GTEST_SKIP() << Ycbv() << " is absent (../shared is not part of a user's clone)";
+  const Frame f = real::ImportYcbv(Ycbv()).at(0).frame;
+  const std::vector<BoxPrompt> boxes{{2, Grown(cv::boundingRect(f.masks.at(2)))},
+                                     {5, Grown(cv::boundingRect(f.masks.at(5)))},
+                                     {15, Grown(cv::Rect(64, 204, 267, 151))}};  // the drill's dataset box
+  std::vector<cv::Rect> exclude;
+  for (const BoxPrompt& b : boxes) exclude.push_back(b.box);
+  const JointMasks j = SegmentBoxesJointly(f.rgb, AnalyzeSupport(f.depth_m, *f.camera, std::nullopt, exclude), boxes);
+  for (const std::string& e : j.errors) EXPECT_EQ(e, "");
+  // The cracker box's rendered visible truth: its exact model's silhouette
+  // minus the mustard bottle in front of it.
+  const cv::Mat cracker = f.amodal_masks.at(2) & ~f.amodal_masks.at(5);
+  EXPECT_GT(MaskIoU(j.masks[0], cracker), 0.83);
+  EXPECT_GT(MaskIoU(j.masks[1], f.masks.at(5)), 0.82);
+  EXPECT_EQ(cv::countNonZero(j.masks[0] & j.masks[1]), 0);
+}
+
+TEST(PerceptionReal, ProposalsFindTheMustardBottleWithoutBoxes) {
+  if (!fs::exists(Ycbv())) GTEST_SKIP() << Ycbv() << " is absent (../shared is not part of a user's clone)";
+  const std::string table = real::YcbvProposalTable(Ycbv());
+  const std::size_t row = table.find("| mustard bottle |");
+  ASSERT_NE(row, std::string::npos) << table;
+  EXPECT_THAT(table.substr(row, table.find('\n', row) - row), HasSubstr("| yes |")) << table;
+}
+
+}  // namespace
+}  // namespace spatialpin

@@ -1,0 +1,91 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "spatialpin/models/segmenter.h"
+
+namespace spatialpin {
+
+struct RgbdOptions {
+  // Points closer than max(min_height_m, min_height_rel × depth) to the
+  // support plane belong to it (the sensor's noise grows with depth).
+  double min_height_m = 0.008;
+  double min_height_rel = 0.006;
+  // Flat clutter (a board, a magazine): lower than this above the plane and
+  // facing up within flat_max_tilt_rad is background, not an object.
+  double flat_height_m = 0.03;
+  double flat_max_tilt_rad = 0.5;
+  int normal_step_px = 3;  // normals from the points this many pixels apart
+  // Neighbouring pixels are one surface when their depths differ by less than
+  // max(step_abs_m, step_rel × depth): an occluder's silhouette is a jump.
+  double step_abs_m = 0.012;
+  double step_rel = 0.02;
+  // Along the surface, a full colour change counts as this much distance
+  // when contested pixels are shared out (objects differ in colour).
+  double colour_step_m = 0.02;
+  int min_component_px = 30;   // smaller depth islands are noise
+  double coincide_iou = 0.9;   // boxes overlapping this much cannot be told apart
+  int close_radius_px = 2;     // closing of each mask (depth holes at edges)
+  // Within this many pixels of the depth mask's edge, colour (GrabCut)
+  // decides where the object ends (0 = depth alone).
+  int refine_band_px = 8;
+  PlaneFitOptions plane_fit;   // for the support plane when none is given
+  int plane_stride_px = 4;
+};
+
+// What one RGB-D frame shows above its support plane, per pixel.
+struct SupportAnalysis {
+  Plane plane;          // camera frame, normal toward the camera
+  cv::Mat points;       // CV_32FC3 camera points; z = 0 where depth is invalid
+  cv::Mat height;       // CV_32F metres above the plane; 0 where invalid
+  cv::Mat foreground;   // CV_8U 255: stands above the plane and is not flat clutter
+  cv::Mat labels;       // CV_32S depth-connected components of the foreground, 1..n (0 none)
+  int components = 0;
+};
+
+// Back-projects the depth, fits the support plane when `plane` is absent
+// (RANSAC on the pixels outside `exclude`), and labels what stands on it.
+// Throws spatialpin::Error when sizes disagree or no plane fits.
+SupportAnalysis AnalyzeSupport(const cv::Mat& depth_m, const PinholeCamera& camera,
+                               const std::optional<Plane>& plane, const std::vector<cv::Rect>& exclude,
+                               const RgbdOptions& options = {});
+
+struct BoxPrompt {
+  int id = 0;
+  cv::Rect box;
+};
+struct JointMasks {
+  std::vector<cv::Mat> masks;        // per prompt, CV_8U 0/255 (empty where it failed)
+  std::vector<std::string> errors;   // per prompt, why it failed ("" = ok)
+};
+
+// Segments every box at once. Within each box the object is the set of
+// depth-connected components above the plane that fills the box best and
+// ends inside the boxes (a neighbour entering a loose box is cut by its edge
+// and continues beyond); a pixel claimed by several boxes goes to the object
+// whose own (uncontested) surface it is nearest to along the surface in 3D.
+// A box that misses the image, coincides with an earlier box, or holds no
+// valid depth or nothing above the plane fails alone with that reason.
+JointMasks SegmentBoxesJointly(const cv::Mat& bgr, const SupportAnalysis& support, const std::vector<BoxPrompt>& boxes,
+                               const RgbdOptions& options = {});
+
+// The `rgbd` backend: SegmentBoxesJointly over the prompt's box and the other
+// objects' boxes, returning the prompted object's mask. Throws
+// spatialpin::Error (naming the object and the reason) without a box, depth
+// or camera, or when the object fails.
+class RgbdSegmenter : public Segmenter {
+ public:
+  explicit RgbdSegmenter(RgbdOptions options = {});
+  std::string Name() const override { return "rgbd"; }
+  cv::Mat Segment(const cv::Mat& bgr, const SegmentPrompt& prompt) const override;
+
+ private:
+  RgbdOptions options_;
+};
+
+}  // namespace spatialpin

@@ -1,0 +1,126 @@
+#include "spatialpin/models/backends/rgbd_segmenter.h"
+
+#include <gtest/gtest.h>
+
+#include "spatialpin/models/backends/grabcut_segmenter.h"
+#include "spatialpin/models/backends/tabletop_test_scene.h"
+#include "spatialpin/models/fronto_test_scene.h"
+#include "spatialpin/util/error.h"
+
+namespace spatialpin {
+namespace {
+
+using testing::MaskIoU;
+using testing::TabletopScene;
+
+// A tall box, a wide box in front of its right part (occluding it), a
+// magazine lying under both, and a small unannotated box beside them.
+TabletopScene Clutter() {
+  TabletopScene s;
+  s.items.push_back({{-0.05, 0.10, 0.10}, {0.08, 0.06, 0.20}, cv::Scalar(30, 30, 200)});     // 0 tall box
+  s.items.push_back({{0.04, 0.00, 0.05}, {0.10, 0.05, 0.10}, cv::Scalar(40, 180, 40)});      // 1 in front, right
+  s.items.push_back({{0.00, 0.05, 0.004}, {0.30, 0.25, 0.008}, cv::Scalar(180, 120, 60)});   // 2 magazine
+  s.items.push_back({{0.15, 0.12, 0.03}, {0.04, 0.04, 0.06}, cv::Scalar(200, 200, 40)});     // 3 unannotated
+  s.Render();
+  return s;
+}
+
+SegmentPrompt PromptFor(const TabletopScene& s, int id, const cv::Rect& box,
+                        const std::vector<std::pair<int, cv::Rect>>& others) {
+  SegmentPrompt p;
+  p.object_id = id;
+  p.box = box;
+  p.depth_m = s.depth_m;
+  p.camera = s.camera;
+  p.other_boxes = others;
+  return p;
+}
+
+TEST(RgbdSegmenter, LooseOverlappingBoxesGiveEachObjectItsVisiblePixels) {
+  const TabletopScene s = Clutter();
+  const cv::Rect a = TabletopScene::Grown(s.Box(0), 0.3), b = TabletopScene::Grown(s.Box(1), 0.3);
+  ASSERT_GT((a & b).area(), 0);  // the boxes overlap
+  const RgbdSegmenter seg;
+  const cv::Mat ma = seg.Segment(s.bgr, PromptFor(s, 0, a, {{1, b}}));
+  const cv::Mat mb = seg.Segment(s.bgr, PromptFor(s, 1, b, {{0, a}}));
+  EXPECT_GT(MaskIoU(ma, s.Mask(0)), 0.95);
+  EXPECT_GT(MaskIoU(mb, s.Mask(1)), 0.95);
+  EXPECT_EQ(cv::countNonZero(ma & mb), 0);           // each pixel to one object
+  EXPECT_EQ(cv::countNonZero(ma & s.Mask(2)), 0);    // the magazine is background
+}
+
+TEST(RgbdSegmenter, TouchingObjectsShareTheirContestedPixelsBySurface) {
+  // Two boxes side by side, touching at one depth: one depth component.
+  TabletopScene s;
+  s.items.push_back({{-0.04, 0.05, 0.06}, {0.08, 0.08, 0.12}, cv::Scalar(30, 30, 200)});
+  s.items.push_back({{0.04, 0.05, 0.06}, {0.08, 0.08, 0.12}, cv::Scalar(200, 60, 30)});
+  s.Render();
+  const cv::Rect a = TabletopScene::Grown(s.Box(0), 0.4), b = TabletopScene::Grown(s.Box(1), 0.4);
+  const JointMasks j = SegmentBoxesJointly(
+      s.bgr, AnalyzeSupport(s.depth_m, s.camera, std::nullopt, {a, b}), {{0, a}, {1, b}});
+  ASSERT_EQ(j.errors[0], "");
+  ASSERT_EQ(j.errors[1], "");
+  EXPECT_GT(MaskIoU(j.masks[0], s.Mask(0)), 0.9);
+  EXPECT_GT(MaskIoU(j.masks[1], s.Mask(1)), 0.9);
+}
+
+TEST(RgbdSegmenter, FlatClutterIsBackground) {
+  const TabletopScene s = Clutter();
+  const SupportAnalysis a = AnalyzeSupport(s.depth_m, s.camera, std::nullopt, {});
+  const cv::Mat magazine = s.Mask(2);
+  EXPECT_LT(cv::countNonZero(a.foreground & magazine), 0.02 * cv::countNonZero(magazine));
+  EXPECT_GT(cv::countNonZero(a.foreground & s.Mask(0)), 0.95 * cv::countNonZero(s.Mask(0)));
+  // A box around the magazine alone holds nothing that stands on the plane.
+  const cv::Rect on_magazine(s.Box(2).x + 2, s.Box(2).br().y - 12, 20, 10);
+  EXPECT_EQ(cv::countNonZero(s.ids(on_magazine) != 2), 0);
+  try {
+    RgbdSegmenter().Segment(s.bgr, PromptFor(s, 7, on_magazine, {}));
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("object 7: nothing in its box"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RgbdSegmenter, BadBoxesFailAloneWithTrueReasons) {
+  TabletopScene s = Clutter();
+  const cv::Rect a = s.Box(0), b = s.Box(1);
+  const cv::Rect outside(400, 300, 20, 20);
+  const cv::Rect same_as_a(a.x + 1, a.y, a.width, a.height);
+  // Object 4's box holds pixels without depth only.
+  const cv::Rect no_depth = s.Box(3);
+  s.depth_m(no_depth).setTo(0.0f);
+  const JointMasks j = SegmentBoxesJointly(s.bgr, AnalyzeSupport(s.depth_m, s.camera, std::nullopt, {a, b}),
+                                           {{0, a}, {1, b}, {2, outside}, {3, same_as_a}, {4, no_depth}});
+  EXPECT_NE(j.errors[2].find("lies outside the 320x240 image"), std::string::npos) << j.errors[2];
+  EXPECT_NE(j.errors[3].find("coincides with object 0's box"), std::string::npos) << j.errors[3];
+  EXPECT_NE(j.errors[4].find("has valid depth"), std::string::npos) << j.errors[4];
+  EXPECT_EQ(j.errors[0], "");
+  EXPECT_EQ(j.errors[1], "");
+  EXPECT_GT(MaskIoU(j.masks[0], s.Mask(0)), 0.95);
+  EXPECT_GT(MaskIoU(j.masks[1], s.Mask(1)), 0.95);
+}
+
+TEST(RgbdSegmenter, NeedsBoxDepthAndCamera) {
+  const TabletopScene s = Clutter();
+  SegmentPrompt p;
+  EXPECT_THROW(RgbdSegmenter().Segment(s.bgr, p), Error);
+  p.box = s.Box(0);
+  EXPECT_THROW(RgbdSegmenter().Segment(s.bgr, p), Error);
+}
+
+TEST(GrabCutSegmenter, SeededFromDepthWhenThereIsDepth) {
+  const TabletopScene s = Clutter();
+  const cv::Rect a = TabletopScene::Grown(s.Box(0), 0.3), b = TabletopScene::Grown(s.Box(1), 0.3);
+  const cv::Mat m = GrabCutSegmenter().Segment(s.bgr, PromptFor(s, 0, a, {{1, b}}));
+  EXPECT_GT(MaskIoU(m, s.Mask(0)), 0.9);
+  // Without a depth seed, the reason is the seed's.
+  try {
+    GrabCutSegmenter().Segment(s.bgr, PromptFor(s, 5, cv::Rect(500, 10, 30, 30), {}));
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("lies outside the 320x240 image"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace spatialpin

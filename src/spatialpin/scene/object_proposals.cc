@@ -1,0 +1,110 @@
+#include "spatialpin/scene/object_proposals.h"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+
+#include "spatialpin/util/error.h"
+
+namespace spatialpin {
+
+std::vector<ObjectProposal> ProposeObjects(const cv::Mat& bgr, const cv::Mat& depth_m, const PinholeCamera& camera,
+                                           const ProposalOptions& o) {
+  if (bgr.empty() || bgr.type() != CV_8UC3) throw Error("object proposals: image must be 8-bit BGR");
+  if (depth_m.size() != bgr.size()) throw Error("object proposals: depth must have the image's size");
+  const SupportAnalysis s = AnalyzeSupport(depth_m, camera, std::nullopt, {}, o.rgbd);
+  struct Stats {
+    int area = 0;
+    std::vector<float> heights;
+    cv::Vec3f lo{1e9f, 1e9f, 1e9f}, hi{-1e9f, -1e9f, -1e9f};
+    double depth_sum = 0;
+  };
+  std::vector<Stats> stats(s.components + 1);
+  for (int v = 0; v < s.labels.rows; ++v)
+    for (int u = 0; u < s.labels.cols; ++u) {
+      const int l = s.labels.at<int>(v, u);
+      if (!l) continue;
+      Stats& st = stats[l];
+      ++st.area;
+      st.heights.push_back(s.height.at<float>(v, u));
+      const cv::Vec3f& p = s.points.at<cv::Vec3f>(v, u);
+      for (int k = 0; k < 3; ++k) st.lo[k] = std::min(st.lo[k], p[k]), st.hi[k] = std::max(st.hi[k], p[k]);
+      st.depth_sum += p[2];
+    }
+  const int min_area = std::max(o.rgbd.min_component_px, int(o.min_area_fraction * bgr.total()));
+  std::vector<ObjectProposal> out;
+  for (int l = 1; l <= s.components; ++l) {
+    Stats& st = stats[l];
+    if (st.area < min_area) continue;
+    std::sort(st.heights.begin(), st.heights.end());
+    const double base = st.heights[st.heights.size() / 50], top = st.heights[st.heights.size() - 1 - st.heights.size() / 100];
+    const double depth = st.depth_sum / st.area;
+    if (top < o.min_top_m || base > std::max(o.base_m, o.base_rel * depth)) continue;
+    if (cv::norm(st.hi - st.lo) > o.max_extent_m * std::sqrt(2.0)) continue;
+    ObjectProposal p;
+    p.mask = (s.labels == l);
+    cv::morphologyEx(p.mask, p.mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
+    p.box = cv::boundingRect(p.mask);
+    p.top_m = top;
+    out.push_back(std::move(p));
+  }
+  std::stable_sort(out.begin(), out.end(), [](const ObjectProposal& a, const ObjectProposal& b) {
+    return a.box.x + a.box.width / 2 < b.box.x + b.box.width / 2;
+  });
+  return out;
+}
+
+cv::Mat DrawNumberedMarks(const cv::Mat& bgr, const std::vector<cv::Mat>& masks) {
+  cv::Mat out = bgr.clone();
+  const double scale = std::max(0.5, bgr.rows / 600.0);
+  const int thick = std::max(1, int(std::lround(2 * scale)));
+  for (std::size_t i = 0; i < masks.size(); ++i) {
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(masks[i].clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    cv::drawContours(out, contours, -1, cv::Scalar(0, 255, 255), thick);
+  }
+  // Numbers after every outline, so no outline crosses a number.
+  for (std::size_t i = 0; i < masks.size(); ++i) {
+    cv::Mat inside;
+    cv::Mat padded;
+    cv::copyMakeBorder(masks[i], padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::distanceTransform(padded, inside, cv::DIST_L2, 5);
+    cv::Point at;
+    cv::minMaxLoc(inside, nullptr, nullptr, nullptr, &at);
+    at -= cv::Point(1, 1);
+    const std::string text = std::to_string(i);
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, thick, &baseline);
+    const cv::Point origin(std::clamp(at.x - size.width / 2, 0, std::max(0, out.cols - size.width)),
+                           std::clamp(at.y + size.height / 2, size.height, out.rows - 1));
+    cv::rectangle(out, origin + cv::Point(-3, baseline), origin + cv::Point(size.width + 3, -size.height - 3),
+                  cv::Scalar(0, 0, 0), cv::FILLED);
+    cv::putText(out, text, origin, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255, 255, 255), thick, cv::LINE_AA);
+  }
+  return out;
+}
+
+bool NeedsObjectProposals(const Frame& frame, bool has_detector) {
+  if (has_detector || frame.depth_m.empty() || !frame.camera || !frame.masks.empty()) return false;
+  return std::none_of(frame.objects.begin(), frame.objects.end(), [](const FrameObject& f) { return f.box.has_value(); });
+}
+
+void AdoptProposals(Frame& frame, const std::vector<ObjectProposal>& proposals, const std::vector<std::string>& names) {
+  std::vector<FrameObject> listed = std::move(frame.objects);
+  frame.objects.clear();
+  frame.masks.clear();
+  frame.amodal_masks.clear();
+  for (std::size_t i = 0; i < proposals.size(); ++i) {
+    FrameObject f;
+    f.id = int(i);
+    f.name = i < names.size() && !names[i].empty() ? names[i] : fmt::format("object {}", i);
+    for (const FrameObject& l : listed)
+      if (l.name == f.name) f.description = l.description;
+    f.box = proposals[i].box;
+    frame.objects.push_back(f);
+    frame.masks[f.id] = proposals[i].mask;
+  }
+}
+
+}  // namespace spatialpin

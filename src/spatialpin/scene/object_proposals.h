@@ -1,0 +1,50 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "spatialpin/geometry/camera.h"
+#include "spatialpin/models/backends/rgbd_segmenter.h"
+#include "spatialpin/scene/frame.h"
+
+namespace spatialpin {
+
+struct ProposalOptions {
+  RgbdOptions rgbd;                   // support plane, flat clutter, depth edges
+  double min_area_fraction = 0.0008;  // of the image: smaller regions are specks
+  double min_top_m = 0.03;            // an object rises at least this high above the plane
+  // It stands on the plane: its lowest points are within max(base_m,
+  // base_rel × depth) of it (its foot may be hidden behind something nearer).
+  double base_m = 0.06;
+  double base_rel = 0.03;
+  double max_extent_m = 3.0;  // wider or taller is the room (a wall), not an object
+};
+
+struct ObjectProposal {
+  cv::Rect box;
+  cv::Mat mask;        // CV_8U 0/255, the image's size
+  double top_m = 0;    // highest point above the plane
+};
+
+// Objects found without boxes on an RGB-D frame: the depth-connected regions
+// standing on the support plane (fitted to the whole frame), numbered left
+// to right by their box. Throws spatialpin::Error when the depth and camera
+// disagree with the image or no plane fits.
+std::vector<ObjectProposal> ProposeObjects(const cv::Mat& bgr, const cv::Mat& depth_m, const PinholeCamera& camera,
+                                           const ProposalOptions& options = {});
+
+// The set-of-marks image: each mask outlined and its number (its index)
+// written in a dark-backed label at the point deepest inside it.
+cv::Mat DrawNumberedMarks(const cv::Mat& bgr, const std::vector<cv::Mat>& masks);
+
+// True when the frame needs its objects found: depth and a camera, no masks
+// and no object with a box (none listed, or names alone), and no detector.
+bool NeedsObjectProposals(const Frame& frame, bool has_detector);
+
+// The frame's objects become the proposals: id i, names[i] (else "object i"),
+// the description kept from a listed object of that name, box and mask.
+void AdoptProposals(Frame& frame, const std::vector<ObjectProposal>& proposals, const std::vector<std::string>& names);
+
+}  // namespace spatialpin

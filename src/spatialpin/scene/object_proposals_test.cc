@@ -1,0 +1,73 @@
+#include "spatialpin/scene/object_proposals.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "spatialpin/models/backends/tabletop_test_scene.h"
+#include "spatialpin/models/fronto_test_scene.h"
+
+namespace spatialpin {
+namespace {
+
+using testing::MaskIoU;
+using testing::TabletopScene;
+
+// Two boxes apart, one on a magazine, and the magazine itself.
+TabletopScene Scene() {
+  TabletopScene s;
+  s.items.push_back({{-0.10, 0.08, 0.08}, {0.07, 0.06, 0.16}, cv::Scalar(30, 30, 200)});
+  s.items.push_back({{0.08, 0.02, 0.058}, {0.06, 0.06, 0.10}, cv::Scalar(40, 180, 40)});
+  s.items.push_back({{0.08, 0.02, 0.004}, {0.20, 0.18, 0.008}, cv::Scalar(180, 120, 60)});
+  s.Render();
+  return s;
+}
+
+TEST(ProposeObjects, FindsTheObjectsStandingOnThePlaneNotTheFlatClutter) {
+  const TabletopScene s = Scene();
+  const std::vector<ObjectProposal> p = ProposeObjects(s.bgr, s.depth_m, s.camera);
+  ASSERT_EQ(p.size(), 2u);
+  // Numbered left to right.
+  EXPECT_GT(MaskIoU(p[0].mask, s.Mask(0)), 0.95);
+  EXPECT_GT(MaskIoU(p[1].mask, s.Mask(1)), 0.95);
+  EXPECT_EQ(p[0].box, cv::boundingRect(p[0].mask));
+  EXPECT_NEAR(p[0].top_m, 0.16, 0.01);
+}
+
+TEST(ProposeObjects, AnEmptyTableHasNone) {
+  TabletopScene s;
+  s.Render();
+  EXPECT_TRUE(ProposeObjects(s.bgr, s.depth_m, s.camera).empty());
+}
+
+TEST(DrawNumberedMarks, OutlinesAndNumbersEachRegion) {
+  const TabletopScene s = Scene();
+  const cv::Mat marked = DrawNumberedMarks(s.bgr, {s.Mask(0), s.Mask(1)});
+  ASSERT_EQ(marked.size(), s.bgr.size());
+  cv::Mat diff, changed;
+  cv::absdiff(marked, s.bgr, diff);
+  cv::cvtColor(diff, changed, cv::COLOR_BGR2GRAY);
+  // The label (black box, white digits) sits inside each region.
+  for (int i : {0, 1}) EXPECT_GT(cv::countNonZero((changed > 0) & s.Mask(i)), 20) << i;
+}
+
+TEST(AdoptProposals, ObjectsGetIdsBoxesMasksAndNames) {
+  const TabletopScene s = Scene();
+  Frame f;
+  f.rgb = s.bgr;
+  f.depth_m = s.depth_m;
+  f.camera = s.camera;
+  f.objects = {{0, "red box", "a tall red box", std::nullopt}};
+  ASSERT_TRUE(NeedsObjectProposals(f, false));
+  EXPECT_FALSE(NeedsObjectProposals(f, true));  // a detector finds the boxes
+  AdoptProposals(f, ProposeObjects(s.bgr, s.depth_m, s.camera), {"red box"});
+  ASSERT_EQ(f.objects.size(), 2u);
+  EXPECT_EQ(f.objects[0].name, "red box");
+  EXPECT_EQ(f.objects[0].description, "a tall red box");
+  EXPECT_EQ(f.objects[1].name, "object 1");
+  EXPECT_TRUE(f.objects[1].box.has_value());
+  EXPECT_EQ(f.masks.size(), 2u);
+  EXPECT_FALSE(NeedsObjectProposals(f, false));
+}
+
+}  // namespace
+}  // namespace spatialpin
