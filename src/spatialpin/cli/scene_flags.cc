@@ -29,7 +29,7 @@ void AddSceneFlags(CLI::App* cmd, SceneFlags* f, bool with_vlm) {
       "Camera backend: given (camera.json) | fov:DEG | exif | onnx:MODEL.onnx|CARD.json | kserve:URL#MODEL");
   cmd->add_option("--model-card", f->model_card, "JSON model card for the --depth / --intrinsics model");
   cmd->add_option("--segmenter", f->segmenter,
-                  "Masks: files (masks/) | box-depth | grabcut | onnx:MODEL.onnx|CARD.json | kserve:URL#MODEL "
+                  "Masks: files (masks/; rgbd when the frame has depth and boxes but no masks) | rgbd | box-depth | grabcut | onnx:MODEL.onnx|CARD.json | torchscript:MODEL.pt|CARD.json | kserve:URL#MODEL "
                   "(box-prompted), prompted by objects.json boxes");
   cmd->add_option("--detector", f->detector,
                   "Text prompts: kserve:URL#MODEL detecting each object's description as the segmenter's box");

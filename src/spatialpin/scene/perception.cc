@@ -1,6 +1,6 @@
-#include "spatialpin/models/registry.h"
 #include "spatialpin/scene/perception.h"
 
+#include <algorithm>
 #include <memory>
 
 #include <fmt/format.h>
@@ -8,11 +8,19 @@
 #include "spatialpin/models/box_detector.h"
 #include "spatialpin/models/inpainter.h"
 #include "spatialpin/models/intrinsics_estimator.h"
+#include "spatialpin/models/registry.h"
 #include "spatialpin/models/segmenter.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
 namespace {
+
+// A frame with depth and boxes but no masks of its own is segmented by
+// rgbd even when the segmenter is left at files: there is nothing to read.
+bool SegmentsByDefault(const Frame& frame) {
+  if (!frame.masks.empty() || frame.depth_m.empty() || !frame.camera) return false;
+  return std::any_of(frame.objects.begin(), frame.objects.end(), [](const FrameObject& o) { return o.box.has_value(); });
+}
 
 std::unique_ptr<Segmenter> MakePromptedSegmenter(const PerceptionOptions& opt) {
   if (opt.segmenter.spec == "files") {
@@ -41,6 +49,9 @@ PerceptionOptions PerceptionFromConfig(const ModelsConfig& config) {
 Perception::Perception(const PerceptionOptions& opt)
     : options_(opt),
       segmenter_(MakePromptedSegmenter(opt)),
+      rgbd_default_(opt.segmenter.spec == "files" && opt.detector.spec.empty()
+                        ? MakeSegmenter("rgbd", opt.segmenter.options)
+                        : nullptr),
       inpainter_(MakeInpainter(opt.inpainter.spec, opt.inpainter.options)),
       intrinsics_(opt.intrinsics.spec == "given" ? nullptr
                                                  : MakeIntrinsicsEstimator(opt.intrinsics.spec, opt.intrinsics.options)),
@@ -52,7 +63,9 @@ std::optional<TwoStepResult> Perception::Apply(Frame& frame) const {
   const PerceptionOptions& opt = options_;
   if (intrinsics_) frame.camera = intrinsics_->Estimate({frame.rgb, FindFrameImage(frame.dir), frame.camera});
   if (depth_) frame.depth_m = depth_->Estimate(frame.rgb, frame.depth_m, frame.camera ? &*frame.camera : nullptr);
-  if (!segmenter_) return std::nullopt;
+  const Segmenter* segmenter =
+      segmenter_ ? segmenter_.get() : (rgbd_default_ && SegmentsByDefault(frame) ? rgbd_default_.get() : nullptr);
+  if (!segmenter) return std::nullopt;
 
   TwoStepInput input;
   input.bgr = frame.rgb;
@@ -69,16 +82,18 @@ std::optional<TwoStepResult> Perception::Apply(Frame& frame) const {
   if (input.objects.empty()) return std::nullopt;
   if (!opt.two_step) {
     for (const ObjectPrompt& p : input.objects) {
-      SegmentPrompt prompt{p.id, p.description, p.box, frame.depth_m, frame.camera, std::nullopt};
+      SegmentPrompt prompt{p.id, p.description, p.box, frame.depth_m, frame.camera, std::nullopt, {}};
+      for (const ObjectPrompt& other : input.objects)
+        if (other.id != p.id && other.box) prompt.other_boxes.emplace_back(other.id, *other.box);
       try {
-        frame.masks[p.id] = segmenter_->Segment(frame.rgb, prompt);
+        frame.masks[p.id] = segmenter->Segment(frame.rgb, prompt);
       } catch (const Error& e) {
         frame.mask_errors[p.id] = e.what();  // this object fails alone
       }
     }
     return std::nullopt;
   }
-  TwoStepResult result = SegmentOcclusionFree(input, *segmenter_, *inpainter_);
+  TwoStepResult result = SegmentOcclusionFree(input, *segmenter, *inpainter_);
   for (const ObjectSegmentation& s : result.objects) {
     if (!s.error.empty()) {
       frame.mask_errors[s.id] = s.error;

@@ -19,7 +19,9 @@ namespace spatialpin {
 struct PerceptionOptions {
   BackendChoice depth{"sensor", {}};       // sensor | onnx:… | kserve:URL#MODEL
   BackendChoice intrinsics{"given", {}};   // given | fov:DEG | exif | onnx:… | kserve:URL#MODEL
-  BackendChoice segmenter{"files", {}};    // files | box-depth | grabcut | onnx:… | kserve:URL#MODEL
+  // files | rgbd | box-depth | grabcut | onnx:… | kserve:URL#MODEL; files on
+  // a frame with depth and boxes but no masks means rgbd.
+  BackendChoice segmenter{"files", {}};
   BackendChoice inpainter{"telea", {}};    // telea | ns | onnx:… | kserve:URL#MODEL
   // Empty: box prompts from objects.json. kserve:URL#MODEL: text prompts,
   // each object's description (else name) detected as a box for the segmenter.
@@ -51,6 +53,8 @@ class Perception {
  private:
   PerceptionOptions options_;
   std::unique_ptr<Segmenter> segmenter_;  // null for "files"
+  // With "files" and no detector: rgbd for frames with depth and boxes but no masks.
+  std::unique_ptr<Segmenter> rgbd_default_;
   std::unique_ptr<Inpainter> inpainter_;
   std::unique_ptr<IntrinsicsEstimator> intrinsics_;  // null for "given": LoadFrame's camera
   std::unique_ptr<DepthEstimator> depth_;            // null for "sensor": LoadFrame's depth
