@@ -20,4 +20,13 @@ double PitchOf(const Rigid3& world_from_camera) {
   return std::asin(std::clamp(-world_from_camera.RotationMatrix().col(2).z(), -1.0, 1.0));
 }
 
+double TurnAboutOwnAxis(const Eigen::Matrix3d& axes_a, const Eigen::Matrix3d& axes_b, int axis) {
+  const Eigen::Vector3d n = axes_a.col(axis), h = axes_b.col(2);
+  const Eigen::Vector3d in_plane = h - h.dot(n) * n;
+  if (in_plane.norm() < 1e-9) return std::numbers::pi / 2;  // H now lies along that axis
+  return std::acos(std::clamp(in_plane.normalized().dot(axes_a.col(2)), -1.0, 1.0));
+}
+
+double LeanAlong(const Eigen::Vector3d& up, int axis) { return std::atan2(up(axis), up.z()); }
+
 }  // namespace spatialpin

@@ -21,4 +21,13 @@ double YawPeriod(const Eigen::Vector3d& size_m);
 // Angle of the camera's optical axis below the horizon.
 double PitchOf(const Rigid3& world_from_camera);
 
+// An object's change between two poses (columns W, D, H of axes_a and axes_b,
+// both in one world frame), about its own W (axis 0) or D (axis 1) axis of the
+// first pose: the angle through which its H axis turned in the plane normal
+// to that axis (H projected onto that plane). Unsigned.
+double TurnAboutOwnAxis(const Eigen::Matrix3d& axes_a, const Eigen::Matrix3d& axes_b, int axis);
+// How far an up axis leans along world x (axis 0, + right) or y (axis 1,
+// + away from the camera), signed, as seen in the vertical plane of that axis.
+double LeanAlong(const Eigen::Vector3d& up, int axis);
+
 }  // namespace spatialpin

@@ -7,15 +7,15 @@
 
 #include <fmt/format.h>
 
+#include "spatialpin/geometry/heading.h"
+#include "spatialpin/reason/change_question.h"
+
 namespace spatialpin {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr double kDistanceChangeM = 0.01;  // smaller changes of a pair's distance count as "unchanged"
 
-bool Has(const std::string& text, std::initializer_list<const char*> words) {
-  return std::any_of(words.begin(), words.end(), [&](const char* w) { return text.find(w) != std::string::npos; });
-}
 
 std::string Cm(double m) { return fmt::format("{:.1f} cm", m * 100); }
 std::string Deg(double rad) { return fmt::format("{:.1f} deg", rad * kRadToDeg); }
@@ -62,29 +62,6 @@ ChangeAnswer NotAnswered(std::string why) {
   return a;
 }
 
-// The matched objects named in the question, in the order they appear.
-std::vector<const ObjectChange*> Mentioned(const SceneChange& change, const std::string& q) {
-  std::vector<std::pair<size_t, const ObjectChange*>> found;
-  std::vector<const ObjectChange*> by_length;
-  for (const auto& o : change.objects) by_length.push_back(&o);
-  std::sort(by_length.begin(), by_length.end(), [](const ObjectChange* x, const ObjectChange* y) {
-    return NormalizeObjectName(x->name).size() > NormalizeObjectName(y->name).size();
-  });
-  std::string rest = " " + q + " ";
-  for (const ObjectChange* o : by_length) {
-    const std::string name = " " + NormalizeObjectName(o->name) + " ";
-    if (name.size() <= 2) continue;
-    const size_t at = rest.find(name);
-    if (at == std::string::npos) continue;
-    found.push_back({at, o});
-    rest.replace(at + 1, name.size() - 2, std::string(name.size() - 2, '#'));  // a shorter name cannot match inside it
-  }
-  std::sort(found.begin(), found.end());
-  std::vector<const ObjectChange*> out;
-  for (const auto& f : found) out.push_back(f.second);
-  return out;
-}
-
 std::string Describe(const std::string& name) { return "the " + NormalizeObjectName(name); }
 
 // The direction words of a translation (world A: x right, y away, z up),
@@ -100,120 +77,259 @@ std::string Directions(const Eigen::Vector3d& t, double min_m) {
   return out.empty() ? "nowhere (it stayed in place)" : out;
 }
 
-ChangeAnswer AboutCamera(const SceneChange& change, const std::string& q) {
-  const CameraChange& c = change.camera;
+using Q = ChangeQuestion;
+constexpr double kMinMoveM = 0.02;
+constexpr double kMinTurnRad = 5 / kRadToDeg;
+constexpr double kMinTiltRad = 5 / kRadToDeg;
+constexpr double kMinShotAngleRad = 3 / kRadToDeg;
+const char* const kAxisLetters[] = {"W", "D", "H"};
+
+// A signed change asked as yes/no or as a number: with a wanted sign only
+// the part in that sense counts (a move to the left is 0 cm to the right).
+ChangeAnswer Signed(const Q& q, double change, double threshold, const char* unit, std::string evidence) {
+  if (q.form == Q::Form::kYesNo) {
+    if (q.comparison > 0 || q.sign > 0) return YesNo(change > threshold, std::move(evidence));
+    if (q.comparison < 0 || q.sign < 0) return YesNo(change < -threshold, std::move(evidence));
+    return YesNo(std::abs(change) > threshold, std::move(evidence));
+  }
+  const int wanted = q.sign != 0 ? q.sign : q.comparison;
+  if (wanted != 0 && q.quantity != Q::Quantity::kDistance && q.quantity != Q::Quantity::kAngleBetween)
+    return Number(std::max(0.0, wanted * change), unit, std::move(evidence));
+  return Number(std::abs(change), unit, std::move(evidence));
+}
+
+ChangeAnswer Value(const Q& q, double value, double threshold, const char* unit, std::string evidence) {
+  if (q.form == Q::Form::kYesNo) return YesNo(value > threshold, std::move(evidence));
+  return Number(value, unit, std::move(evidence));
+}
+
+ChangeAnswer ObjectPosition(const ObjectChange& o, const Q& q) {
+  const Eigen::Vector3d t = q.apparent ? o.apparent_translation_m : o.translation_m;
+  const std::string evidence = fmt::format("{} moved {} {}{}", Describe(o.name), Cm(t.norm()), VecCm(t),
+                                           q.apparent ? " as the images show it (camera change kept)" : "");
+  switch (q.form) {
+    case Q::Form::kDirection:
+      return Text(Directions(t, kMinMoveM), evidence);
+    case Q::Form::kDescribe:
+      return Text(fmt::format("{}, {} in all", Directions(t, kMinMoveM), Cm(t.norm())), evidence);
+    case Q::Form::kAxis: {
+      int axis = 0;
+      t.cwiseAbs().maxCoeff(&axis);
+      return Text(std::string("along ") + "xyz"[axis], evidence);
+    }
+    default:
+      break;
+  }
+  switch (q.component) {
+    case Q::Component::kVertical:
+      return Value(q, std::abs(t.z()), kMinMoveM, "m", evidence);
+    case Q::Component::kHorizontal:
+      return Value(q, t.head<2>().norm(), kMinMoveM, "m", evidence);
+    case Q::Component::kAlongAxis:
+      return Signed(q, t(q.world_axis), kMinMoveM, "m", evidence);
+    case Q::Component::kTotal:
+      break;
+  }
+  return Value(q, t.norm(), kMinMoveM, "m", evidence);
+}
+
+double OwnTurn(const ObjectChange& o, int axis, bool apparent) {
+  if (axis == 2 || axis < 0) return std::abs(apparent ? o.apparent_yaw_rad : o.yaw_rad);
+  return TurnAboutOwnAxis(o.axes_a, o.axes_b, axis);
+}
+
+ChangeAnswer ObjectRotation(const ObjectChange& o, const Q& q) {
+  const double yaw = q.apparent ? o.apparent_yaw_rad : o.yaw_rad;
   const std::string evidence = fmt::format(
-      "camera moved {} {} ({}), turned {} {}, shot angle {} -> {} below the horizon, total rotation {} "
-      "(alignment: {}, {} static objects)",
-      Cm(c.translation_m.norm()), VecCm(c.translation_m), Directions(c.translation_m, 0.02), Deg(std::abs(c.yaw_rad)),
-      Turn(c.yaw_rad), Deg(c.pitch_a_rad), Deg(c.pitch_b_rad), Deg(c.rotation_rad), c.source, c.static_objects);
-  const bool how_much = Has(q, {"how far", "how much", "how many", "by how", "what angle", "what distance"});
-  if (Has(q, {"shot angle", "pitch", "tilt", "look down", "looking down"})) {
-    const double d = c.pitch_b_rad - c.pitch_a_rad;
-    if (how_much) return Number(std::abs(d), "rad", evidence);
-    if (Has(q, {"more", "steeper", "further down"})) return YesNo(d > 0, evidence);
-    return YesNo(std::abs(d) > 3 / kRadToDeg, evidence);
+      "{} turned {} {} about the vertical (seen from above; known modulo {:.0f} deg by its box), {} about its own W "
+      "axis, {} about its own D axis",
+      Describe(o.name), Deg(std::abs(yaw)), Turn(yaw), o.yaw_period_rad * kRadToDeg, Deg(OwnTurn(o, 0, false)),
+      Deg(OwnTurn(o, 1, false)));
+  if (q.form == Q::Form::kDirection)
+    return Text(std::abs(yaw) > kMinTurnRad ? Turn(yaw) : "it did not rotate", evidence);
+  if (q.form == Q::Form::kAxis) {
+    int best = 2;
+    for (int k = 0; k < 3; ++k)
+      if (OwnTurn(o, k, q.apparent) > OwnTurn(o, best, q.apparent)) best = k;
+    return Text(OwnTurn(o, best, q.apparent) > kMinTurnRad ? kAxisLetters[best] : "none: it did not rotate", evidence);
   }
-  if (Has(q, {"rotate", "turn", "pan", "yaw"})) {
-    if (how_much) return Number(std::abs(c.yaw_rad), "rad", evidence);
-    if (Has(q, {"counter", "anti"})) return YesNo(c.yaw_rad > 0, evidence);
-    if (Has(q, {"clockwise"})) return YesNo(c.yaw_rad < 0, evidence);
-    if (Has(q, {"which way", "which direction"})) return Text(Turn(c.yaw_rad), evidence);
-    return YesNo(c.rotation_rad > 3 / kRadToDeg, evidence);
+  if (q.sense != 0) {  // about the vertical, in one sense
+    if (q.form == Q::Form::kYesNo) return YesNo(q.sense * yaw > kMinTurnRad, evidence);
+    return Number(std::max(0.0, q.sense * yaw), "rad", evidence);
   }
-  if (how_much) return Number(c.translation_m.norm(), "m", evidence);
-  if (Has(q, {"which direction", "what direction", "where"})) return Text(Directions(c.translation_m, 0.02), evidence);
-  return YesNo(c.moved, evidence);
+  return Value(q, OwnTurn(o, q.own_axis, q.apparent), kMinTurnRad, "rad", evidence);
 }
 
-ChangeAnswer AboutObject(const ObjectChange& o, const std::string& q, bool apparent) {
-  const Eigen::Vector3d t = apparent ? o.apparent_translation_m : o.translation_m;
-  const double yaw = apparent ? o.apparent_yaw_rad : o.yaw_rad;
-  const std::string who = Describe(o.name);
-  const bool how_much = Has(q, {"how far", "how much", "how many", "by how", "what angle", "what distance"});
-  if (Has(q, {"tilt", "lean", "inclin"})) {
-    const std::string evidence = fmt::format("{} was tilted {} from the vertical, now {} (change {:+.1f} deg)", who,
-                                             Deg(o.tilt_a_rad), Deg(o.tilt_b_rad), o.TiltChange() * kRadToDeg);
-    if (how_much) return Number(std::abs(o.TiltChange()), "rad", evidence);
-    if (Has(q, {"more"})) return YesNo(o.TiltChange() > 0 && o.tilt_changed, evidence);
-    if (Has(q, {"less", "straighter", "upright"})) return YesNo(o.TiltChange() < 0 && o.tilt_changed, evidence);
-    return YesNo(o.tilt_changed, evidence);
+ChangeAnswer ObjectTilt(const ObjectChange& o, const Q& q) {
+  std::string evidence = fmt::format("{} was inclined {} from the vertical, then {} (change {:+.1f} deg)",
+                                     Describe(o.name), Deg(o.tilt_a_rad), Deg(o.tilt_b_rad), o.TiltChange() * kRadToDeg);
+  if (q.world_axis >= 0 && q.world_axis < 2) {
+    const double a = LeanAlong(o.axes_a.col(2), q.world_axis), b = LeanAlong(o.axes_b.col(2), q.world_axis);
+    evidence += fmt::format("; leaning {} {} towards {}, then {}", q.world_axis == 0 ? "left-right" : "front-back",
+                            Deg(a), q.world_axis == 0 ? "the right" : "the back", Deg(b));
+    if (q.when == Q::When::kFirst) return Number(std::abs(a), "rad", evidence);
+    if (q.when == Q::When::kSecond) return Number(std::abs(b), "rad", evidence);
+    Q signed_q = q;
+    if (signed_q.sign == 0) signed_q.sign = q.comparison;
+    return Signed(signed_q, b - a, kMinTiltRad, "rad", evidence);
   }
-  if (Has(q, {"rotate", "turn", "spin", "twist"})) {
-    const std::string evidence =
-        fmt::format("{} turned {} {} about the vertical (seen from above; known modulo {:.0f} deg by its box)", who,
-                    Deg(std::abs(yaw)), Turn(yaw), o.yaw_period_rad * kRadToDeg);
-    if (how_much) return Number(std::abs(yaw), "rad", evidence);
-    if (Has(q, {"counter", "anti"})) return YesNo(o.rotated && yaw > 0, evidence);
-    if (Has(q, {"clockwise"})) return YesNo(o.rotated && yaw < 0, evidence);
-    if (Has(q, {"which way", "which direction", "what direction"}))
-      return Text(o.rotated ? Turn(yaw) : "it did not rotate", evidence);
-    return YesNo(std::abs(yaw) > 5 / kRadToDeg, evidence);
-  }
-  const std::string evidence = fmt::format("{} moved {} {}{}", who, Cm(t.norm()), VecCm(t),
-                                           apparent ? " as the images show it (camera change kept)" : "");
-  if (how_much) return Number(t.norm(), "m", evidence);
-  constexpr double kMinM = 0.02;
-  if (Has(q, {" left"})) return YesNo(t.x() < -kMinM, evidence);
-  if (Has(q, {" right"})) return YesNo(t.x() > kMinM, evidence);
-  if (Has(q, {"closer", "toward the camera", "towards the camera", "nearer", "forward"}))
-    return YesNo(t.y() < -kMinM, evidence);
-  if (Has(q, {"farther", "further", "away"})) return YesNo(t.y() > kMinM, evidence);
-  if (Has(q, {" up", "higher"})) return YesNo(t.z() > kMinM, evidence);
-  if (Has(q, {" down", "lower"})) return YesNo(t.z() < -kMinM, evidence);
-  if (Has(q, {"which direction", "what direction", "where", "which way"})) return Text(Directions(t, kMinM), evidence);
-  return YesNo(t.norm() > kMinM, evidence);
+  if (q.when == Q::When::kFirst) return Value(q, o.tilt_a_rad, kMinTiltRad, "rad", evidence);
+  if (q.when == Q::When::kSecond) return Value(q, o.tilt_b_rad, kMinTiltRad, "rad", evidence);
+  return Signed(q, o.TiltChange(), kMinTiltRad, "rad", evidence);
 }
 
-ChangeAnswer AboutPair(const SceneChange& change, const ObjectChange& x, const ObjectChange& y, const std::string& q) {
+// Yes/no, numbers and texts about one object.
+ChangeAnswer AboutObject(const ObjectChange& o, const Q& q) {
+  switch (q.quantity) {
+    case Q::Quantity::kRotation:
+      return ObjectRotation(o, q);
+    case Q::Quantity::kTilt:
+      return ObjectTilt(o, q);
+    default:
+      return ObjectPosition(o, q);
+  }
+}
+
+double AngleBetweenUp(const Eigen::Matrix3d& x, const Eigen::Matrix3d& y) {
+  return std::acos(std::clamp(x.col(2).dot(y.col(2)), -1.0, 1.0));
+}
+
+ChangeAnswer AboutPair(const SceneChange& change, const ObjectChange& x, const ObjectChange& y, const Q& q) {
+  if (q.quantity == Q::Quantity::kRelativeMotion) {
+    const Eigen::Vector3d t = x.translation_m - y.translation_m;
+    const std::string evidence = fmt::format("{} moved {}, {} moved {}: {} relative to it", Describe(x.name),
+                                             VecCm(x.translation_m), Describe(y.name), VecCm(y.translation_m), VecCm(t));
+    if (q.form == Q::Form::kDirection || q.form == Q::Form::kDescribe)
+      return Text(fmt::format("{}, {} in all", Directions(t, kMinMoveM), Cm(t.norm())), evidence);
+    return Value(q, t.norm(), kMinMoveM, "m", evidence);
+  }
+  if (q.quantity == Q::Quantity::kAngleBetween) {
+    const double a = AngleBetweenUp(x.axes_a, y.axes_a), b = AngleBetweenUp(x.axes_b, y.axes_b);
+    const std::string evidence = fmt::format("the H axes of {} and {} were {} apart, then {}", Describe(x.name),
+                                             Describe(y.name), Deg(a), Deg(b));
+    if (q.when == Q::When::kFirst) return Number(a, "rad", evidence);
+    if (q.when == Q::When::kSecond) return Number(b, "rad", evidence);
+    return Signed(q, b - a, kMinTiltRad, "rad", evidence);
+  }
   const PairChange* p = nullptr;
   for (const auto& pc : change.pairs)
     if ((pc.id_a1 == x.id_a && pc.id_a2 == y.id_a) || (pc.id_a1 == y.id_a && pc.id_a2 == x.id_a)) p = &pc;
   if (!p) return NotAnswered("no distance between these two objects");
-  const double d = p->distance_b_m - p->distance_a_m;
   const std::string evidence = fmt::format("the distance between {} and {} went from {} to {} ({:+.1f} cm)",
                                            Describe(x.name), Describe(y.name), Cm(p->distance_a_m),
-                                           Cm(p->distance_b_m), d * 100);
-  if (Has(q, {"how far", "how much", "by how", "what is the change"})) return Number(std::abs(d), "m", evidence);
-  if (Has(q, {"increase", "farther apart", "further apart", "grow", "larger", "longer"}))
-    return YesNo(d > kDistanceChangeM, evidence);
-  if (Has(q, {"decrease", "closer", "shrink", "smaller", "shorter", "nearer"}))
-    return YesNo(d < -kDistanceChangeM, evidence);
-  return YesNo(std::abs(d) > kDistanceChangeM, evidence);
+                                           Cm(p->distance_b_m), (p->distance_b_m - p->distance_a_m) * 100);
+  if (q.when == Q::When::kFirst) return Number(p->distance_a_m, "m", evidence);
+  if (q.when == Q::When::kSecond) return Number(p->distance_b_m, "m", evidence);
+  return Signed(q, p->distance_b_m - p->distance_a_m, kDistanceChangeM, "m", evidence);
 }
 
-}  // namespace
-
-ChangeAnswer AnswerChangeQuestion(const SceneChange& change, const std::string& question) {
-  const std::string q = NormalizeObjectName(question);  // lower case words, punctuation gone
-  const bool apparent = Has(q, {"in the image", "apparent"});
-  const auto named = Mentioned(change, q);
-  if (Has(q, {"moved the most", "moved most", "most moved", "moved the farthest", "moved farthest"})) {
-    if (change.objects.empty()) return NotAnswered("no object is in both images");
+// Counts, lists and "which moved the most" over every object of both images:
+// the question's predicate asked of each object in turn.
+ChangeAnswer AboutScene(const SceneChange& change, const Q& q) {
+  if (change.objects.empty()) return NotAnswered("no object is in both images");
+  if (q.form == Q::Form::kMost) {
+    const auto key = [&](const ObjectChange& o) {
+      return q.quantity == Q::Quantity::kRotation ? std::abs(o.yaw_rad)
+             : q.quantity == Q::Quantity::kTilt   ? std::abs(o.TiltChange())
+                                                  : o.Distance();
+    };
     const auto most = std::max_element(change.objects.begin(), change.objects.end(),
-                                       [](const ObjectChange& x, const ObjectChange& y) { return x.Distance() < y.Distance(); });
+                                       [&](const ObjectChange& x, const ObjectChange& y) { return key(x) < key(y); });
     ChangeAnswer a;
     a.answered = true;
     a.type = "object";
     a.object_id = most->id_a;
     a.text = Describe(most->name);
     for (const auto& o : change.objects)
-      a.evidence += fmt::format("{}{} moved {}", a.evidence.empty() ? "" : "; ", Describe(o.name), Cm(o.Distance()));
+      a.evidence += fmt::format("{}{}: {}", a.evidence.empty() ? "" : "; ", Describe(o.name), AboutObject(o, q).evidence);
     return a;
   }
-  if (named.size() >= 2 && Has(q, {"distance", "apart", "closer to each other", "closer together", "between"}))
-    return AboutPair(change, *named[0], *named[1], q);
-  if (named.empty() && Has(q, {"camera", "viewpoint", "view point", "photographer"})) return AboutCamera(change, q);
-  if (!named.empty()) return AboutObject(*named[0], q, apparent);
-  std::string known;
-  for (const auto& o : change.objects) known += (known.empty() ? "" : ", ") + Describe(o.name);
-  return NotAnswered("no object of both images is named in the question (known: " + known + ") and it is not about the camera");
+  Q each = q;
+  each.form = Q::Form::kYesNo;
+  ChangeAnswer a;
+  a.answered = true;
+  std::vector<std::string> names;
+  for (const auto& o : change.objects) {
+    const ChangeAnswer one = AboutObject(o, each);
+    a.evidence += (a.evidence.empty() ? "" : "; ") + one.evidence;
+    if (one.yes && *one.yes) {
+      a.object_ids.push_back(o.id_a);
+      names.push_back(Describe(o.name));
+    }
+  }
+  if (q.form == Q::Form::kCount) {
+    a.type = "count";
+    a.count = static_cast<int>(a.object_ids.size());
+    a.text = std::to_string(*a.count);
+    return a;
+  }
+  a.type = "objects";
+  a.text = names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "));
+  return a;
+}
+
+ChangeAnswer AboutCamera(const SceneChange& change, const Q& q) {
+  const CameraChange& c = change.camera;
+  const std::string evidence = fmt::format(
+      "camera moved {} {} ({}), turned {} {}, shot angle {} -> {} below the horizon, total rotation {} "
+      "(alignment: {}, {} static objects)",
+      Cm(c.translation_m.norm()), VecCm(c.translation_m), Directions(c.translation_m, 0.02), Deg(std::abs(c.yaw_rad)),
+      Turn(c.yaw_rad), Deg(c.pitch_a_rad), Deg(c.pitch_b_rad), Deg(c.rotation_rad), c.source, c.static_objects);
+  const double pitch = c.pitch_b_rad - c.pitch_a_rad;
+  if (q.form == Q::Form::kAxis) {
+    // The camera's own axes: pitch turns about W (image right), roll about D
+    // (the optical axis), a pan about H.
+    const double turns[] = {std::abs(pitch), std::abs(c.roll_change_rad), std::abs(c.yaw_rad)};
+    const int best = static_cast<int>(std::max_element(turns, turns + 3) - turns);
+    return Text(turns[best] > kMinShotAngleRad ? kAxisLetters[best] : "none: the shot angle did not change", evidence);
+  }
+  if (q.quantity == Q::Quantity::kShotAngle) {
+    if (q.form == Q::Form::kYesNo && q.comparison != 0) return YesNo(q.comparison * pitch > kMinShotAngleRad, evidence);
+    return Value(q, std::abs(pitch), kMinShotAngleRad, "rad", evidence);
+  }
+  if (q.quantity == Q::Quantity::kRotation) {
+    if (q.form == Q::Form::kDirection) return Text(Turn(c.yaw_rad), evidence);
+    if (q.sense != 0) {
+      if (q.form == Q::Form::kYesNo) return YesNo(q.sense * c.yaw_rad > kMinShotAngleRad, evidence);
+      return Number(std::max(0.0, q.sense * c.yaw_rad), "rad", evidence);
+    }
+    if (q.form == Q::Form::kYesNo) return YesNo(c.rotation_rad > kMinShotAngleRad, evidence);
+    return Number(std::abs(c.yaw_rad), "rad", evidence);
+  }
+  if (q.form == Q::Form::kDirection || q.form == Q::Form::kDescribe)
+    return Text(Directions(c.translation_m, 0.02), evidence);
+  if (q.form == Q::Form::kYesNo) return YesNo(c.moved, evidence);
+  return Number(c.translation_m.norm(), "m", evidence);
+}
+
+}  // namespace
+
+ChangeAnswer AnswerChangeQuestion(const SceneChange& change, const std::string& question) {
+  const Q q = ParseChangeQuestion(change, question);
+  if (!q.why_not.empty()) {
+    std::string known;
+    for (const auto& o : change.objects) known += (known.empty() ? "" : ", ") + Describe(o.name);
+    return NotAnswered("the question " + q.why_not + " (known: " + known + ")");
+  }
+  switch (q.subject) {
+    case Q::Subject::kCamera:
+      return AboutCamera(change, q);
+    case Q::Subject::kPair:
+      return AboutPair(change, *q.objects[0], *q.objects[1], q);
+    case Q::Subject::kScene:
+      return AboutScene(change, q);
+    case Q::Subject::kObject:
+      break;
+  }
+  return AboutObject(*q.objects[0], q);
 }
 
 nlohmann::json ChangeAnswerToJson(const ChangeAnswer& a) {
   nlohmann::json j = {{"answered", a.answered}, {"type", a.type}, {"answer", a.text}, {"evidence", a.evidence}};
   if (a.yes) j["value"] = *a.yes;
   if (a.object_id) j["value"] = *a.object_id;
+  if (a.type == "objects") j["value"] = a.object_ids;
+  if (a.count) j["value"] = *a.count;
   if (a.number) {
     j["value"] = *a.number;
     j["unit"] = a.unit;

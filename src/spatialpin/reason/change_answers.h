@@ -2,6 +2,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -13,25 +14,28 @@ namespace spatialpin {
 // paper's IrSD questions), worked out from the SceneChange alone.
 struct ChangeAnswer {
   bool answered = false;      // false: not a change template, needs a VLM
-  std::string type;           // "yes_no" | "number" | "object" | "text" | "none"
+  std::string type;           // "yes_no" | "number" | "object" | "objects" | "count" | "text" | "none"
   std::string text;           // what a person reads: "yes", "12.3 cm", "the red mug", "counter-clockwise"
   std::string evidence;       // the numbers behind it, in cm and degrees
   std::optional<bool> yes;
   std::optional<double> number;  // SI: metres or radians ...
   std::string unit;              // ... "m" | "rad"
   std::optional<int> object_id;  // id in scene A
+  std::vector<int> object_ids;   // "objects": ids in scene A
+  std::optional<int> count;
 };
 
-// Recognised (keywords, any phrasing): how far did X move; did X move
-// (left/right/closer/farther/up/down); in which direction did X move; did X
-// rotate / turn (clockwise / counter-clockwise); by how many degrees did X
-// rotate; which way did X turn; did X tilt (more / less) and by how much;
-// which object moved the most; did the distance between X and Y increase /
-// decrease, how much did it change; did the camera move / rotate, how far,
-// by how many degrees, how did the shot angle change. Objects are found by
-// their names in scene A (the longest names first). Motion is scene-relative
-// (camera change removed) unless the question says "in the image" or
-// "apparent".
+// The question is read by ParseChangeQuestion (change_question.h): the
+// paper's IrSD templates and the families `synth --pairs` asks — whether /
+// how far / which way an object moved (in total, vertically, horizontally, or
+// along left-right, front-back, up-down), whether / how much / which way it
+// rotated about the vertical or about its own W, D or H axis, its inclination
+// in either image and how it changed (also as a lean to one side), the
+// distance and the angle between two objects in either image and how they
+// changed, one object's motion relative to another's, how many / which
+// objects moved, rotated or inclined, which moved the most, and the camera's
+// move, turn and shot angle. Motion is scene-relative (camera change removed)
+// unless the question asks how things appear in the images.
 ChangeAnswer AnswerChangeQuestion(const SceneChange& change, const std::string& question);
 
 nlohmann::json ChangeAnswerToJson(const ChangeAnswer& answer);

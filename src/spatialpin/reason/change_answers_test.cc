@@ -1,5 +1,7 @@
 #include "spatialpin/reason/change_answers.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "spatialpin/reason/compare_test_scenes.h"
@@ -79,6 +81,47 @@ TEST(AnswerChangeQuestion, CameraMostMovedAndDistances) {
   EXPECT_FALSE(*AnswerChangeQuestion(c, "Did the distance between the red box and the blue box increase?").yes);
   EXPECT_TRUE(*AnswerChangeQuestion(c, "Did the distance between the blue box and the red box decrease?").yes);
   EXPECT_TRUE(*AnswerChangeQuestion(c, "Are the red box and the red box cover farther apart now?").yes);
+}
+
+// The appendix templates a keyword match got wrong: each is read for what it
+// asks (the component, the image, the quantity, the answer form).
+TEST(AnswerChangeQuestion, AppendixTemplatesAskWhatTheySay) {
+  const SceneChange c = MakeChange();
+  EXPECT_NEAR(*AnswerChangeQuestion(c, "How far does the red box move vertically?").number, 0, 1e-9);
+  EXPECT_NEAR(*AnswerChangeQuestion(c, "How far does the red box move horizontally?").number, 0.2, 1e-9);
+  EXPECT_NEAR(*AnswerChangeQuestion(c, "How far does the red box move towards the back?").number, 0, 1e-9);
+  EXPECT_NEAR(*AnswerChangeQuestion(c, "How far does the red box move towards the left?").number, 0.2, 1e-9);
+  const ChangeAnswer angle = AnswerChangeQuestion(c, "Does the angle between the red box and the blue box become smaller?");
+  ASSERT_TRUE(angle.yes);
+  EXPECT_FALSE(*angle.yes);
+  EXPECT_NE(angle.evidence.find("H axes"), std::string::npos) << angle.evidence;
+  const ChangeAnswer tilt = AnswerChangeQuestion(c, "Calculate the angle of inclination of the red box in the second image.");
+  EXPECT_EQ(tilt.type, "number");
+  EXPECT_NEAR(*tilt.number, 0, 1e-9);
+  EXPECT_NEAR(*AnswerChangeQuestion(c, "Measure the rotation angle of the red box about its own axis.").number, Deg(25), 1e-9);
+  EXPECT_NEAR(*AnswerChangeQuestion(c, "How many degrees does the red box rotate clockwise?").number, Deg(25), 1e-9);
+  EXPECT_NEAR(*AnswerChangeQuestion(c, "How many degrees does the red box rotate counterclockwise?").number, 0, 1e-9);
+  EXPECT_NEAR(*AnswerChangeQuestion(c, "How many degrees does the red box rotate about its own W axis?").number, 0, 1e-9);
+  EXPECT_EQ(AnswerChangeQuestion(c, "Along which axis (W, D, H) does the red box rotate?").text, "H");
+  const ChangeAnswer count = AnswerChangeQuestion(c, "How many object(s) rotate?");
+  EXPECT_EQ(count.type, "count");
+  EXPECT_EQ(*count.count, 1);
+  EXPECT_EQ(AnswerChangeQuestion(c, "Which object(s) move?").text, "the red box");
+  EXPECT_EQ(*AnswerChangeQuestion(c, "How many objects move?").count, 1);
+  EXPECT_NEAR(*AnswerChangeQuestion(c, "What is the new distance between the red box and the blue box in the second image?").number,
+              std::hypot(0.1, 0.2), 1e-9);
+  EXPECT_NEAR(*AnswerChangeQuestion(c, "What is the relative movement of the red box with respect to the blue box?").number,
+              0.2, 1e-9);
+  EXPECT_EQ(AnswerChangeQuestion(c, "Along which axis (W, D, H) does the camera shot angle change?").text, "H");
+  EXPECT_FALSE(*AnswerChangeQuestion(c, "Does the camera shot angle change?").yes);
+  // The blue box stayed; the images show it moved, because the camera did.
+  EXPECT_TRUE(*AnswerChangeQuestion(c, "Does the blue box appear to move in the images?").yes);
+  EXPECT_NEAR(*AnswerChangeQuestion(c, "What is the actual move distance of the blue box when accounting for the "
+                                       "camera shot angle change?").number,
+              0, 1e-9);
+  EXPECT_NEAR(*AnswerChangeQuestion(c, "What is the perceived change in orientation of the blue box due to the camera "
+                                       "angle change?").number,
+              Deg(10), 1e-9);
 }
 
 TEST(AnswerChangeQuestion, OtherQuestionsNeedAVlm) {

@@ -203,6 +203,8 @@ SceneChange CompareScenes(const Scene& a, const Scene& b, const std::map<int, Ei
     c.apparent_yaw_rad = ObjectYaw(r_a, r_b, oa.size_m, ob.size_m).yaw;
     c.tilt_a_rad = oa.tilt_rad;
     c.tilt_b_rad = ob.tilt_rad;
+    c.axes_a = r_a;
+    c.axes_b = a_from_b.RotationMatrix() * r_b;
     c.moved = c.Distance() > options.moved_m;
     c.rotated = std::abs(c.yaw_rad) > options.rotated_rad;
     c.tilt_changed = std::abs(c.TiltChange()) > options.tilted_rad;

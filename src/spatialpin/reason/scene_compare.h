@@ -54,6 +54,10 @@ struct ObjectChange {
   double apparent_yaw_rad = 0;
   double yaw_period_rad = 0;
   double tilt_a_rad = 0, tilt_b_rad = 0;
+  // The box axes (columns W, D, H) in each image, both in world A's axes:
+  // B's with the camera change removed, for turns about the object's own
+  // axes, leans and the angles between objects.
+  Eigen::Matrix3d axes_a = Eigen::Matrix3d::Identity(), axes_b = Eigen::Matrix3d::Identity();
   bool moved = false, rotated = false, tilt_changed = false;
   bool static_inlier = false;     // one of the objects that aligned the two worlds
   double TiltChange() const { return tilt_b_rad - tilt_a_rad; }

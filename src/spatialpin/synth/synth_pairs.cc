@@ -43,6 +43,8 @@ bool YawObservable(const SynthObject& o) {
   return !((o.shape == Shape::kCylinder || o.shape == Shape::kCone) && o.placement != Placement::kLying);
 }
 
+bool HasUpAxis(const SynthObject& o) { return o.shape != Shape::kSphere && o.placement != Placement::kLying; }
+
 bool AllInView(const SynthScene& s) {
   const Rigid3 camera_from_world = s.world_from_camera.Inverse();
   for (const auto& o : s.objects) {
@@ -278,12 +280,38 @@ std::vector<nlohmann::json> GeneratePairQuestions(const GeneratedPair& p, uint64
   for (size_t k = 0; k < p.motions.size(); ++k) {
     const ObjectMotion& m = p.motions[k];
     const std::vector<int> ids = {m.id};
-    add("moved", false, say(pick({"Did {A} move?", "Has {A} been moved?", "Was {A} moved between the two images?"}), name(k)),
+    add("moved", false,
+        say(pick({"Did {A} move?", "Has {A} been moved?", "Was {A} moved between the two images?", "Does {A} move?"}),
+            name(k)),
         ids, yes_no(m.moved));
     if (m.moved) {
       add("moved_distance", true,
-          say(pick({"How far did {A} move?", "By how much did {A} move?", "What distance did {A} move?"}), name(k)), ids,
-          number(m.translation_m.norm(), "m"));
+          say(pick({"How far did {A} move?", "By how much did {A} move?", "What distance did {A} move?",
+                    "What is the total distance {A} moves from its original position?",
+                    "What is the actual move distance of {A} when accounting for the camera shot angle change?"}),
+              name(k)),
+          ids, number(m.translation_m.norm(), "m"));
+      add("moved_horizontally", true, say("How far does {A} move horizontally?", name(k)), ids,
+          number(m.translation_m.head<2>().norm(), "m"));
+      if (std::abs(m.translation_m.z()) > kDirectionMarginM)
+        add("moved_vertically", true,
+            say(pick({"How far does {A} move vertically?",
+                      "What is the change in height of {A} from the first to the second image?"}),
+                name(k)),
+            ids, number(std::abs(m.translation_m.z()), "m"));
+      const Eigen::Vector2d xy = m.translation_m.head<2>();
+      const int major = std::abs(xy.x()) >= std::abs(xy.y()) ? 0 : 1;
+      const double major_m = xy(major), minor_m = xy(1 - major);
+      static const char* const kSides[2][2] = {{"left", "right"}, {"front", "back"}};
+      static const char* const kDirectionTruth[2][2] = {{"left", "right"}, {"front", "behind"}};
+      if (std::abs(major_m) > kDirectionMarginM) {
+        add("moved_along", true,
+            fmt::format("How far does {} move towards the {}?", name(k), kSides[major][major_m > 0]), ids,
+            number(std::abs(major_m), "m"));
+        if (std::abs(major_m) > 1.5 * std::abs(minor_m))
+          add("moved_direction", false, say("Along which direction does {A} move?", name(k)), ids,
+              {{"type", "direction"}, {"value", kDirectionTruth[major][major_m > 0]}});
+      }
       // One direction question on the larger horizontal component, the asked
       // side drawn at random so that yes and no are balanced.
       const Eigen::Vector3d& t = m.translation_m;
@@ -305,8 +333,18 @@ std::vector<nlohmann::json> GeneratePairQuestions(const GeneratedPair& p, uint64
             ids, yes_no(rotated));
       if (rotated) {
         add("rotation_angle", true,
-            say(pick({"By how many degrees did {A} rotate?", "How much did {A} turn about the vertical?"}), name(k)), ids,
-            number(std::abs(m.yaw_rad) * kRadToDeg, "deg"));
+            say(pick({"By how many degrees did {A} rotate?", "How much did {A} turn about the vertical?",
+                      "How many degrees does {A} rotate horizontally?"}),
+                name(k)),
+            ids, number(std::abs(m.yaw_rad) * kRadToDeg, "deg"));
+        add(m.yaw_rad < 0 ? "rotation_clockwise_angle" : "rotation_counter_clockwise_angle", true,
+            say(m.yaw_rad < 0 ? "How many degrees does {A} rotate clockwise?"
+                              : "How many degrees does {A} rotate counterclockwise?",
+                name(k)),
+            ids, number(std::abs(m.yaw_rad) * kRadToDeg, "deg"));
+        if (std::abs(m.tilt_b_rad - m.tilt_a_rad) * kRadToDeg < kTiltSameBelowDeg)
+          add("rotation_own_axis", true, say("Measure the rotation angle of {A} about its own axis.", name(k)), ids,
+              number(std::abs(m.yaw_rad) * kRadToDeg, "deg"));
         const bool ask_clockwise = rng.Chance(0.5);
         add(ask_clockwise ? "rotated_clockwise" : "rotated_counter_clockwise", false,
             say(ask_clockwise ? "Seen from above, did {A} rotate clockwise?"
@@ -316,14 +354,49 @@ std::vector<nlohmann::json> GeneratePairQuestions(const GeneratedPair& p, uint64
       }
     }
     const SynthObject& o = p.a.scene.objects[k];
-    if (o.shape != Shape::kSphere && o.placement != Placement::kLying) {
+    if (HasUpAxis(o)) {
       const double dtilt = (m.tilt_b_rad - m.tilt_a_rad) * kRadToDeg;
       if (dtilt > kTiltChangeMarginDeg || std::abs(dtilt) < kTiltSameBelowDeg)
         add("more_tilted", false, say(pick({"Is {A} more tilted than before?", "Did {A} tilt more?", "Is {A} leaning more now?"}), name(k)),
             ids, yes_no(dtilt > kTiltChangeMarginDeg));
+      if (std::abs(dtilt) > kTiltChangeMarginDeg || std::abs(dtilt) < kTiltSameBelowDeg) {
+        add("inclined", false, say("Does {A} incline?", name(k)), ids, yes_no(std::abs(dtilt) > kTiltChangeMarginDeg));
+        add("more_upright", false, say("Does {A} become more upright?", name(k)), ids,
+            yes_no(dtilt < -kTiltChangeMarginDeg));
+      }
       if (std::abs(dtilt) > kTiltChangeMarginDeg)
-        add("tilt_change", true, say("By how many degrees did the tilt of {A} change?", name(k)), ids,
-            number(std::abs(dtilt), "deg"));
+        add("tilt_change", true,
+            say(pick({"By how many degrees did the tilt of {A} change?", "Measure the tilt of {A} relative to the first image.",
+                      "Calculate the difference in the inclination angle of {A} between the two images.",
+                      "Determine the change in angle of {A} relative to the ground plane."}),
+                name(k)),
+            ids, number(std::abs(dtilt), "deg"));
+      if (m.tilt_a_rad * kRadToDeg > kTiltChangeMarginDeg)
+        add("inclination_first", true, say("What is the inclination angle of {A} in the first image?", name(k)), ids,
+            number(m.tilt_a_rad * kRadToDeg, "deg"));
+      if (m.tilt_b_rad * kRadToDeg > kTiltChangeMarginDeg)
+        add("inclination_second", true, say("Calculate the angle of inclination of {A} in the second image.", name(k)),
+            ids, number(m.tilt_b_rad * kRadToDeg, "deg"));
+      // Leans along a world direction and turns about the object's own W and
+      // D axes, from the axes of both frames in world A.
+      const Eigen::Matrix3d& axes_a = p.a.truth[k].axes_world;
+      const Eigen::Matrix3d axes_b = p.world_a_from_world_b.RotationMatrix() * p.b.truth[k].axes_world;
+      const double lean_back = (LeanAlong(axes_b.col(2), 1) - LeanAlong(axes_a.col(2), 1)) * kRadToDeg;
+      if (std::abs(lean_back) > kTiltChangeMarginDeg || std::abs(lean_back) < kTiltSameBelowDeg)
+        add("inclined_back", false, say("Does {A} incline more to the back?", name(k)), ids,
+            yes_no(lean_back > kTiltChangeMarginDeg));
+      const double lean_right = (LeanAlong(axes_b.col(2), 0) - LeanAlong(axes_a.col(2), 0)) * kRadToDeg;
+      if (std::abs(lean_right) > kTiltChangeMarginDeg)
+        add("lean_change", true,
+            fmt::format("How much does {} incline towards the {} compared to the first image?", name(k),
+                        lean_right > 0 ? "right" : "left"),
+            ids, number(std::abs(lean_right), "deg"));
+      const double turn_w = TurnAboutOwnAxis(axes_a, axes_b, 0) * kRadToDeg;
+      const double turn_d = TurnAboutOwnAxis(axes_a, axes_b, 1) * kRadToDeg;
+      if (std::max(turn_w, turn_d) > kTiltChangeMarginDeg)
+        add("rotation_own_wd", true,
+            fmt::format("How many degrees does {} rotate about its own {} axis?", name(k), turn_w > turn_d ? "W" : "D"),
+            ids, number(std::max(turn_w, turn_d), "deg"));
     }
   }
   for (size_t i = 0; i < p.a.truth.size(); ++i) {
@@ -337,6 +410,36 @@ std::vector<nlohmann::json> GeneratePairQuestions(const GeneratedPair& p, uint64
                            : "Did the distance between {A} and {B} decrease?",
               name(i), name(j)),
           {p.a.truth[i].id, p.a.truth[j].id}, yes_no((db > da) == ask_increase));
+      const std::vector<int> ij = {p.a.truth[i].id, p.a.truth[j].id};
+      add("distance_change", true, say("How much does the distance between {A} and {B} change?", name(i), name(j)), ij,
+          number(std::abs(db - da), "m"));
+      add("closer_to", false, say("Does {A} move closer to {B}?", name(i), name(j)), ij, yes_no(db < da));
+    }
+  }
+  for (size_t i = 0; i < p.a.truth.size(); ++i) {
+    for (size_t j = i + 1; j < p.a.truth.size(); ++j) {
+      const std::vector<int> ij = {p.a.truth[i].id, p.a.truth[j].id};
+      add("new_distance", true,
+          say("What is the new distance between {A} and {B} in the second image?", name(i), name(j)), ij,
+          number((p.b.truth[i].center_world - p.b.truth[j].center_world).norm(), "m"));
+      const Eigen::Vector3d relative = p.motions[i].translation_m - p.motions[j].translation_m;
+      if (relative.norm() > kDistanceChangeMarginM)
+        add("relative_motion", true, say("What is the relative movement of {A} with respect to {B}?", name(i), name(j)),
+            ij, number(relative.norm(), "m"));
+      if (!HasUpAxis(p.a.scene.objects[i]) || !HasUpAxis(p.a.scene.objects[j])) continue;
+      const auto angle = [](const ObjectTruth& x, const ObjectTruth& y) {
+        return std::acos(std::clamp(x.axes_world.col(2).dot(y.axes_world.col(2)), -1.0, 1.0)) * kRadToDeg;
+      };
+      const double change = angle(p.b.truth[i], p.b.truth[j]) - angle(p.a.truth[i], p.a.truth[j]);
+      if (std::abs(change) <= kTiltChangeMarginDeg) continue;
+      const bool ask_smaller = rng.Chance(0.5);
+      add(ask_smaller ? "angle_between_smaller" : "angle_between_larger", false,
+          say(ask_smaller ? "Does the angle between {A} and {B} become smaller?"
+                          : "Does the angle between {A} and {B} become larger?",
+              name(i), name(j)),
+          ij, yes_no((change < 0) == ask_smaller));
+      add("angle_between_change", true, say("How much does the angle between {A} and {B} change?", name(i), name(j)),
+          ij, number(std::abs(change), "deg"));
     }
   }
   std::vector<std::pair<double, int>> moved;
@@ -345,14 +448,34 @@ std::vector<nlohmann::json> GeneratePairQuestions(const GeneratedPair& p, uint64
   if (moved.size() >= 2 && moved[0].first - moved[1].first > kDistanceChangeMarginM)
     add("moved_most", false, pick({"Which object moved the most?", "Which object was moved the farthest?"}), {moved[0].second},
         {{"type", "object"}, {"value", moved[0].second}});
+  std::vector<int> moved_ids;
+  int rotated = 0;
+  bool rotations_clear = true;
+  for (const auto& m : p.motions) {
+    if (m.moved) moved_ids.push_back(m.id);
+    const double yaw_deg = std::abs(m.yaw_rad) * kRadToDeg;
+    rotated += yaw_deg > 10;
+    rotations_clear = rotations_clear && (yaw_deg > 10 || yaw_deg < 1);
+  }
+  add("count_moved", false, pick({"How many objects move?", "How many object(s) move?"}), {},
+      {{"type", "count"}, {"value", moved_ids.size()}});
+  add("which_moved", false, pick({"Which objects move?", "Which object(s) move?"}), moved_ids,
+      {{"type", "objects"}, {"value", moved_ids}});
+  if (rotations_clear)
+    add("count_rotated", false, pick({"How many objects rotate?", "How many object(s) rotate?"}), {},
+        {{"type", "count"}, {"value", rotated}});
   const CameraTruth cam = Camera(p);
   add("camera_moved", false, pick({"Did the camera move?", "Did the camera's viewpoint change?"}), {}, yes_no(true));
   add("camera_distance", true, pick({"How far did the camera move?", "By how much did the camera move?"}), {},
       number(cam.translation_m.norm(), "m"));
   add("camera_yaw", true, pick({"By how many degrees did the camera turn about the vertical?", "How much did the camera rotate left or right?"}),
       {}, number(std::abs(cam.yaw_rad) * kRadToDeg, "deg"));
-  add("camera_shot_angle", true, pick({"How much did the camera's shot angle change?", "By how many degrees did the camera's pitch change?"}),
+  add("camera_shot_angle", true,
+      pick({"How much did the camera's shot angle change?", "By how many degrees did the camera's pitch change?",
+            "By how many degrees has the camera shot angle changed?"}),
       {}, number(std::abs(cam.pitch_b_rad - cam.pitch_a_rad) * kRadToDeg, "deg"));
+  if (std::abs(cam.pitch_b_rad - cam.pitch_a_rad) * kRadToDeg > 4)
+    add("camera_shot_angle_changed", false, "Does the camera shot angle change?", {}, yes_no(true));
   return out;
 }
 
