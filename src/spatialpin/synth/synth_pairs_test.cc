@@ -3,6 +3,7 @@
 // computed from those match the written answers.
 #include "spatialpin/synth/synth_pairs.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -10,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "spatialpin/reason/answer_parse.h"
 #include "spatialpin/reason/change_answers.h"
 #include "spatialpin/reason/scene_compare.h"
 #include "spatialpin/scene/frame.h"
@@ -55,6 +57,14 @@ bool Agrees(const ChangeAnswer& a, const nlohmann::json& truth) {
   const std::string type = truth["type"];
   if (type == "yes_no") return a.yes && *a.yes == truth["value"].get<bool>();
   if (type == "object") return a.object_id && *a.object_id == truth["value"].get<int>();
+  if (type == "count") return a.count && *a.count == truth["value"].get<int>();
+  if (type == "direction") return ParseDirection(a.text) == truth["value"].get<std::string>();
+  if (type == "objects") {
+    std::vector<int> ids = a.object_ids, want = truth["value"].get<std::vector<int>>();
+    std::sort(ids.begin(), ids.end());
+    std::sort(want.begin(), want.end());
+    return a.type == "objects" && ids == want;
+  }
   if (!a.number) return false;
   const double value = truth["unit"] == "deg" ? *a.number / kDeg : *a.number;
   const double want = truth["value"].get<double>();

@@ -8,7 +8,6 @@
 
 #include "spatialpin/synth/questions.h"
 #include "spatialpin/synth/synth_dataset.h"
-#include "spatialpin/synth/synth_pairs.h"
 #include "spatialpin/eval/vqa/vqa_runner.h"
 #include "spatialpin/util/file_bytes.h"
 #include "spatialpin/scene/frame.h"
@@ -28,7 +27,6 @@ class GeometricBaseline : public spatialpin::testing::TempDirTest {};
 // answerer's definitions must reproduce every ground-truth answer.
 Scene SceneFromTruth(const synth::GeneratedScene& g) {
   Scene scene;
-  scene.world_from_camera = g.scene.world_from_camera;
   SupportPlane plane;
   plane.height_world = g.scene.table_z;
   scene.support_plane = plane;
@@ -91,49 +89,6 @@ TEST_F(GeometricBaseline, ReproducesEveryAnswerFromTheTrueScene) {
 // errors (cones and mugs mis-posed by the template match) pass straight into
 // the answer, as the test above shows the answerer itself is exact. Those two
 // families are only reported here.
-// The IrSD templates (the paper's appendix, as `synth --pairs` asks them):
-// from the two scenes the generator placed, every family is answered exactly.
-TEST_F(GeometricBaseline, AnswersEveryIrsdTemplateOfTruePairs) {
-  synth::SynthOptions options;
-  options.width = 320;
-  options.height = 240;
-  options.min_objects = 3;
-  options.max_objects = 6;
-  std::map<std::string, Scene> scenes;
-  for (int i = 0; i < 16; ++i) {
-    const synth::GeneratedPair p = synth::GeneratePair(5, i, options);
-    std::string lines;
-    for (const auto& q : synth::GeneratePairQuestions(p, 50 + i)) lines += q.dump() + "\n";
-    fs::create_directories(dir_ / p.name / "a");
-    fs::create_directories(dir_ / p.name / "b");
-    WriteFileAtomic(dir_ / p.name / "questions.jsonl", lines);
-    scenes[p.name + "/a"] = SceneFromTruth(p.a);
-    scenes[p.name + "/b"] = SceneFromTruth(p.b);
-  }
-  const auto provider = [&](const fs::path& frame) {
-    return scenes.at(frame.parent_path().filename().string() + "/" + frame.filename().string());
-  };
-  const VqaRun run = RunVqa(ReadBenchmark(dir_), provider, AnswerFromGeometry, {});
-  SCOPED_TRACE(MarkdownTable(run.summary, "true pairs") + Misses(run));
-  std::map<std::string, int> asked;
-  for (const auto& r : run.results) {
-    ++asked[r.question.family];
-    EXPECT_EQ(r.error, "") << r.question.question;
-    if (r.question.Quantitative())
-      EXPECT_TRUE(InNarrowestBand(r)) << r.question.question << " -> " << r.reply;
-    else
-      EXPECT_TRUE(r.scored.score.correct) << r.question.question << " -> " << r.reply;
-  }
-  for (const char* family :
-       {"moved", "moved_distance", "moved_horizontally", "moved_vertically", "moved_along", "moved_direction",
-        "rotated", "rotation_angle", "rotation_own_axis", "rotation_own_wd", "inclined", "more_upright",
-        "inclined_back", "lean_change", "tilt_change", "inclination_first", "inclination_second",
-        "distance_change", "new_distance", "closer_to", "relative_motion", "angle_between_change",
-        "count_moved", "which_moved", "count_rotated", "moved_most", "camera_moved", "camera_shot_angle",
-        "camera_shot_angle_changed"})
-    EXPECT_GT(asked[family], 0) << family;
-}
-
 TEST_F(GeometricBaseline, BarsOnReconstructedSynthScenes) {
   synth::SynthOptions options;
   options.min_objects = 3;
