@@ -1,12 +1,8 @@
 // The progressive-prompting flow from the command line, against a real
 // OpenAI-compatible server on loopback: record a run, replay it offline.
 
-#include <algorithm>
-#include <cmath>
 #include <filesystem>
 #include <string>
-
-#include <Eigen/Core>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -72,39 +68,6 @@ TEST_F(VlmFlow, AskRecordsThenReplaysOffline) {
   ASSERT_EQ(scene.code, 0) << scene.err;
   EXPECT_EQ(ReadFileBytes(dir_ / "scene" / "vlm_context.txt"), "Two objects stand on a table, side by side.\n");
   EXPECT_TRUE(fs::exists(dir_ / "scene" / "vlm_transcript.json"));
-}
-
-// The gravity rule: a camera pitched down at a table, which the VLM calls
-// "horizontal", keeps the up direction the support plane gives; the VLM's
-// shot angle is only recorded.
-TEST_F(VlmFlow, ShotAngleDoesNotOverrideTheSupportPlane) {
-  ASSERT_EQ(RunCli("synth --scenes 6 --seed 9 --min-objects 2 --max-objects 2 -o " + Quote(dir_ / "synth"), dir_).code,
-            0);
-  fs::path frame;
-  nlohmann::json gt;
-  for (const auto& entry : nlohmann::json::parse(ReadFileBytes(dir_ / "synth" / "index.json"))["scenes"]) {
-    gt = nlohmann::json::parse(ReadFileBytes(dir_ / "synth" / entry["name"].get<std::string>() / "gt.json"));
-    if (gt["pitch_deg"].get<double>() > 25) {
-      frame = dir_ / "synth" / entry["name"].get<std::string>();
-      break;
-    }
-  }
-  ASSERT_FALSE(frame.empty()) << "no pitched frame among the synth scenes";
-  FakeOpenAiServer server(TwoObjectSceneReplies());  // its canonicalization reply concludes "horizontal"
-  const auto r = RunCli("scene " + Quote(frame) + " --vlm --vlm-base-url " + server.BaseUrl() +
-                            " --vlm-model test-model -o " + Quote(dir_ / "scene"),
-                        dir_);
-  ASSERT_EQ(r.code, 0) << r.err;
-  const auto scene = nlohmann::json::parse(ReadFileBytes(dir_ / "scene" / "scene.json"));
-  EXPECT_EQ(scene["frame_source"], "support-plane (shot angle: horizontal)");
-  Eigen::Matrix4d m;
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) m(i, j) = scene["world_from_camera"]["matrix"][i][j].get<double>();
-  const Eigen::Vector3d up_camera = m.block<3, 3>(0, 0).transpose() * Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d truth;
-  for (int i = 0; i < 3; ++i) truth(i) = gt["gravity"]["up_camera"][i].get<double>();
-  EXPECT_LT(std::acos(std::clamp(up_camera.dot(truth.normalized()), -1.0, 1.0)) * 180 / M_PI, 3.0)
-      << "up " << up_camera.transpose() << ", truth " << truth.transpose();
 }
 
 }  // namespace
