@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(SPATIALPIN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SPATIALPIN_BUILD_PYTHON "Build the Python module (python/)" OFF)
 
 include(cmake/Dependencies.cmake)
 
@@ -96,6 +97,12 @@ target_link_libraries(spatialpin_cli PRIVATE spatialpin CLI11::CLI11)
 
 if(SPATIALPIN_BUILD_TESTS)
   enable_testing()
+endif()
+if(SPATIALPIN_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
+if(SPATIALPIN_BUILD_TESTS)
   include(GoogleTest)
   foreach(domain IN LISTS SP_DOMAINS ITEMS cli)
     file(GLOB_RECURSE domain_tests CONFIGURE_DEPENDS

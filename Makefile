@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 DEMO_DIR ?= demo_out
 
-.PHONY: all deps configure build cli demo test bench clean
+.PHONY: all deps configure build cli python demo test bench clean
 
 all: build
 
@@ -19,6 +19,10 @@ build: configure
 # The demo needs the command only, not the test suite.
 cli: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS) --target spatialpin_cli
+
+# The Python module alone: import it with PYTHONPATH=$(BUILD_DIR)/python.
+python: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target spatialpin_python
 
 demo: cli
 	@bash scripts/demo.sh $(BUILD_DIR)/spatialpin $(DEMO_DIR)

@@ -11,6 +11,7 @@ packages=(
   libcurl4-openssl-dev libssl-dev nlohmann-json3-dev libcpp-httplib-dev
   libcli11-dev libspdlog-dev libtinygltf-dev libstb-dev libassimp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-setuptools python3-venv
 )
 # The opt-in browser test renders report.html in headless Chromium; the
 # package is large, so only `SPATIALPIN_BROWSER_TESTS=1 make test` asks for it.

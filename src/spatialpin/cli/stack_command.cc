@@ -14,6 +14,7 @@
 #include "spatialpin/util/output_dir.h"
 #include "spatialpin/pipeline/planning_scene.h"
 #include "spatialpin/plan/pick_stack.h"
+#include "spatialpin/plan/stack_task.h"
 #include "spatialpin/plan/plan_outputs.h"
 #include "spatialpin/plan/trajectory.h"
 #include "spatialpin/util/json_file.h"
@@ -66,24 +67,16 @@ void RegisterStackCommand(CLI::App& app) {
     stack.drop_height_m = a->drop_cm / 100;
     stack.grasp_height_fraction = a->grasp_fraction;
     std::optional<GraspReply> reasoned;
-    if (use_vlm) {
-      reasoned = planning.conversation->ReasonGrasp(folder.scene, a->pick, a->onto);
-      stack.drop_height_m = reasoned->drop_height_m;
-      stack.grasp_height_fraction = reasoned->grasp_height_fraction;
-    }
-    StackPlan plan = PlanStack(folder.scene, a->pick, a->onto, stack);
+    if (use_vlm) reasoned = planning.conversation->ReasonGrasp(folder.scene, a->pick, a->onto);
     TrajectoryOptions options;
     options.seed = a->flags.opt.seed;  // --seed also seeds the obstacle clusters, resampling and RRT*
-    const Trajectory trajectory = PlanTrajectory(folder.scene, a->pick, plan.object_waypoints, options);
-    plan.placed = trajectory.waypoints.back().resolved;
-    plan.placed.translation.z() -= stack.drop_height_m;
+    const StackedTask task = StackTask(folder.scene, a->pick, a->onto, stack, options, reasoned ? &*reasoned : nullptr);
+    const Trajectory& trajectory = task.trajectory;
+    const StackCheck& check = task.check;
     const SceneObject& object = *folder.scene.Find(a->pick);
     const SceneObject& target = *folder.scene.Find(a->onto);
-    const StackCheck check = CheckStack(plan.placed, object.size_m, target.world_from_object, target.size_m);
     const std::filesystem::path out(a->out);
-    WriteJsonFileAtomic(out / "stack.json",
-                        StackToJson(plan, check, EndEffectorTrajectory(plan, trajectory, options.speed_m_s),
-                                    reasoned ? &*reasoned : nullptr));
+    WriteJsonFileAtomic(out / "stack.json", task.json);
     const auto video = WriteTrajectoryOutputs(folder, trajectory, out, !a->no_video);
     if (reasoned)
       std::printf("stack: the VLM chose a %s grip at %.0f %% of the height and a %.1f cm drop: %s\n",

@@ -120,11 +120,15 @@ std::shared_ptr<VlmPipeline> ScenePipeline::StartConversation(const cv::Mat& bgr
 SceneResult ScenePipeline::Reconstruct(const fs::path& frame_dir) const { return Reconstruct(frame_dir, nullptr); }
 
 SceneResult ScenePipeline::Reconstruct(const fs::path& frame_dir, const SceneProgress& progress) const {
+  return Reconstruct(LoadFrame(frame_dir), progress);
+}
+
+SceneResult ScenePipeline::Reconstruct(Frame loaded, const SceneProgress& progress) const {
   const SceneProgress step = [&](const std::string& what) {
     if (progress) progress(what);
   };
   SceneResult r;
-  r.frame = LoadFrame(frame_dir);
+  r.frame = std::move(loaded);
   Frame& frame = *r.frame;
   const AblationSwitches sw = SwitchesFor(ablation_);
   r.conversation = StartConversation(frame.rgb);

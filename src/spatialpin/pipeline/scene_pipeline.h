@@ -52,6 +52,10 @@ class ScenePipeline {
   // The same, telling `progress` (may be null) each step and each object as
   // its reconstruction starts; called from the reconstructing thread.
   SceneResult Reconstruct(const std::filesystem::path& frame_dir, const SceneProgress& progress) const;
+  // A frame already in memory (the Python module's arrays); the same stages.
+  // `progress` may also stop the pipeline between stages and objects by
+  // throwing (pipeline/cancelled.h).
+  SceneResult Reconstruct(Frame frame, const SceneProgress& progress) const;
 
   // A `spatialpin scene` output folder (scene.json) read as it is — with the
   // VLM's context stage run on it when --vlm — or else a frame folder

@@ -50,14 +50,12 @@ SceneFolder LoadSceneFolder(const fs::path& dir) {
 
 void WriteSceneFolder(Scene& scene, const fs::path& dir) {
   fs::create_directories(dir / "meshes");
-  GlbScene glb;
   std::set<fs::path> written;
   for (SceneObject& o : scene.objects) {
     if (!o.ok || o.mesh_world.empty()) continue;
     o.mesh_path = fmt::format("meshes/obj_{}.ply", o.id);
     WritePly(dir / o.mesh_path, o.mesh_world);
     written.insert(dir / o.mesh_path);
-    glb.Add(fmt::format("obj_{}_{}", o.id, o.name), o.mesh_world, GltfFromWorld());
   }
   // An earlier scene's meshes would sit beside this one's as if they were its own.
   for (const auto& e : fs::directory_iterator(dir / "meshes")) {
@@ -65,9 +63,17 @@ void WriteSceneFolder(Scene& scene, const fs::path& dir) {
     if (e.is_regular_file() && name.starts_with("obj_") && name.ends_with(".ply") && !written.count(e.path()))
       fs::remove(e.path());
   }
-  if (!glb.nodes.empty()) WriteGlb(dir / "scene.glb", glb);
-  else fs::remove(dir / "scene.glb");
+  if (!WriteSceneGlb(scene, dir / "scene.glb")) fs::remove(dir / "scene.glb");
   WriteSceneJson(scene, dir / "scene.json");
+}
+
+bool WriteSceneGlb(const Scene& scene, const fs::path& path) {
+  GlbScene glb;
+  for (const SceneObject& o : scene.objects)
+    if (o.ok && !o.mesh_world.empty()) glb.Add(fmt::format("obj_{}_{}", o.id, o.name), o.mesh_world, GltfFromWorld());
+  if (glb.nodes.empty()) return false;
+  WriteGlb(path, glb);
+  return true;
 }
 
 }  // namespace spatialpin

@@ -38,4 +38,8 @@ SceneFolder LoadSceneFolder(const std::filesystem::path& dir);
 // atomically.
 void WriteSceneFolder(Scene& scene, const std::filesystem::path& dir);
 
+// scene.glb alone: every ok object's placed mesh in glTF's y-up convention.
+// Writes nothing and returns false when no object has a mesh.
+bool WriteSceneGlb(const Scene& scene, const std::filesystem::path& path);
+
 }  // namespace spatialpin
