@@ -77,6 +77,8 @@ void RegisterData(py::module_& m) {
                 throw Cancelled();
               }
               throw Error(fmt::format("{}: the answerer raised {}", q.id, e.what()));
+            } catch (const py::cast_error&) {
+              throw Error(fmt::format("{}: the answerer must return the reply as a str", q.id));
             }
           };
         } else {

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include <opencv2/imgproc.hpp>
@@ -19,9 +20,10 @@ namespace spatialpin::python {
 namespace {
 
 // The C-contiguous array's buffer as a matrix header (no copy).
-template <class T>
-cv::Mat MatView(const py::array_t<T>& a, int type) {
-  return cv::Mat(static_cast<int>(a.shape(0)), static_cast<int>(a.shape(1)), type, const_cast<T*>(a.data()));
+template <class Array>
+cv::Mat MatView(const Array& a, int type) {
+  return cv::Mat(static_cast<int>(a.shape(0)), static_cast<int>(a.shape(1)), type,
+                 const_cast<void*>(static_cast<const void*>(a.data())));
 }
 
 void CheckImageSize(const py::array& a, const cv::Size& size, const std::string& what) {
@@ -131,8 +133,8 @@ std::shared_ptr<PyFrame> FrameFromArrays(const py::array& rgb, const std::option
 }
 
 // A matrix of the frame as an array sharing its memory, alive as long as the frame.
-py::array View(const cv::Mat& m, const py::object& owner) {
-  if (m.empty()) return py::array();
+py::object View(const cv::Mat& m, const py::object& owner) {
+  if (m.empty()) return py::none();
   if (m.type() == CV_32F)
     return py::array_t<float>({m.rows, m.cols}, {m.step[0], sizeof(float)}, m.ptr<float>(), owner);
   return py::array_t<std::uint8_t>({m.rows, m.cols}, {m.step[0], sizeof(std::uint8_t)}, m.ptr<std::uint8_t>(), owner);

@@ -10,13 +10,14 @@
 namespace spatialpin::python {
 
 py::object ToPython(const nlohmann::json& j) {
-  static const py::object loads = py::module_::import("json").attr("loads");
-  return loads(j.dump());
+  // Never released: a static Python object must not be freed after the interpreter is.
+  static const auto* loads = new py::object(py::module_::import("json").attr("loads"));
+  return (*loads)(j.dump());
 }
 
 nlohmann::json FromPython(const py::handle& value) {
-  static const py::object dumps = py::module_::import("json").attr("dumps");
-  return nlohmann::json::parse(dumps(value).cast<std::string>());
+  static const auto* dumps = new py::object(py::module_::import("json").attr("dumps"));
+  return nlohmann::json::parse((*dumps)(value).cast<std::string>());
 }
 
 PythonProgress::PythonProgress()

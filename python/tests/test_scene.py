@@ -63,7 +63,7 @@ def test_the_module_and_the_command_build_the_same_scene(frame_dir, tmp_path, cl
 def test_pipeline_reuses_its_backends(frame_dir, scene):
     pipeline = sp.Pipeline(**FAST)
     assert pipeline.reconstruct(sp.Frame.load(frame_dir)).to_json() == scene.to_json()
-    assert "segmenter" in str(pipeline.describe()) or pipeline.describe()
+    assert pipeline.describe()["ablation"] == "none" and "segmenter" in pipeline.describe()
 
 
 def test_progress_goes_to_logging(frame_dir, caplog):
