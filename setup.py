@@ -18,9 +18,10 @@ ROOT = pathlib.Path(__file__).resolve().parent
 class CMakeBuild(build_ext):
     def build_extension(self, ext):
         build = pathlib.Path(os.environ.get("SPATIALPIN_BUILD_DIR", ROOT / "build")).resolve()
+        configure = ["cmake", "-S", str(ROOT), "-B", str(build), "-DSPATIALPIN_BUILD_PYTHON=ON"]
         if not (build / "CMakeCache.txt").exists():
-            subprocess.run(["cmake", "-S", str(ROOT), "-B", str(build), "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release",
-                            f"-DSPATIALPIN_PYTHON={sys.executable}"], check=True)
+            configure += ["-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release", f"-DSPATIALPIN_PYTHON={sys.executable}"]
+        subprocess.run(configure, check=True)
         subprocess.run(["cmake", "--build", str(build), "--target", "spatialpin_python", "-j",
                         os.environ.get("JOBS", str(os.cpu_count() or 1))], check=True)
         built = next((build / "python" / "spatialpin").glob("_native*.so"))
