@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 DEMO_DIR ?= demo_out
 
-.PHONY: all deps configure build cli demo test bench clean
+.PHONY: all deps configure build cli python demo test bench clean
 
 all: build
 
@@ -19,6 +19,12 @@ build: configure
 # The demo needs the command only, not the test suite.
 cli: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS) --target spatialpin_cli
+
+# The Python module: import it with PYTHONPATH=$(BUILD_DIR)/python. It turns
+# the module on in $(BUILD_DIR), so `make test` then runs its tests too.
+python: configure
+	@cmake -S . -B $(BUILD_DIR) -DSPATIALPIN_BUILD_PYTHON=ON >/dev/null
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target spatialpin_python
 
 demo: cli
 	@bash scripts/demo.sh $(BUILD_DIR)/spatialpin $(DEMO_DIR)
