@@ -48,7 +48,7 @@ TEST_F(ProposalsFlow, WithoutAVlmTheObjectsAreNumbered) {
   ASSERT_EQ(objects.size(), 2u);
   EXPECT_EQ(objects[0]["name"], "object 0");
   EXPECT_EQ(objects[1]["name"], "object 1");
-  EXPECT_TRUE(objects[0]["ok"].get<bool>());
+  EXPECT_EQ(objects[0]["status"], "ok");
 }
 
 TEST_F(ProposalsFlow, WithAVlmEachNumberedRegionIsNamed) {
