@@ -42,7 +42,7 @@ void CollectBatchFrame(const fs::path& frame_out, std::vector<QaSample>& out) {
   }
 }
 
-// The ground truth as a short sentence (eval/synth/questions.h's answers).
+// The ground truth as a short sentence (synth/questions.h's answers).
 std::string TruthInWords(const JsonAt& answer, const std::map<int, std::string>& names) {
   const std::string type = answer["type"].String();
   if (type == "yes_no") return answer["value"].Bool() ? "Yes." : "No.";

@@ -1,4 +1,4 @@
-// `spatialpin serve`: the JSON REST API (eval/serve/spatial_server.h).
+// `spatialpin serve`: the JSON REST API (serve/spatial_server.h).
 
 #include <fmt/format.h>
 #include <signal.h>

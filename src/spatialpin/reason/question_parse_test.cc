@@ -26,7 +26,7 @@ TEST(QuestionParse, TemplatesAcrossPhrasings) {
   const Scene scene = testing::AnswerTestScene();
   using F = QuestionForm;
   const std::vector<Case> cases = {
-      // The synth benchmark's phrasings (eval/synth/questions.cc).
+      // The synth benchmark's phrasings (synth/questions.cc).
       {"Is the red box to the left of the blue box?", "left_of", F::kYesNo, {0, 1}},
       {"Is the red box on the right side of the blue box?", "left_of", F::kYesNo, {0, 1}, true},
       {"From the camera's viewpoint, is the blue box left of the red box?", "left_of", F::kYesNo, {1, 0}},

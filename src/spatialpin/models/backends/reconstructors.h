@@ -9,7 +9,7 @@
 
 namespace spatialpin {
 
-// The depth-lift fallback (scene/depth_lift.h) as a Reconstructor: the
+// The depth-lift fallback (mesh/depth_lift.h) as a Reconstructor: the
 // visible mask's depth (the occlusion-free mask when only one is known)
 // lifted to a closed mesh posed in the camera frame, clipped to the input's
 // support plane.
