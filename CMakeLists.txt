@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(SPATIALPIN_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(SPATIALPIN_BUILD_PYTHON "Build the Python module (python/; its archives then built position-independent)" OFF)
+option(SPATIALPIN_BUILD_PYTHON "Build the Python module (python/; its archives then built position-independent)" ON)
 
 include(cmake/Dependencies.cmake)
 

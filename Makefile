@@ -20,10 +20,9 @@ build: configure
 cli: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS) --target spatialpin_cli
 
-# The Python module: import it with PYTHONPATH=$(BUILD_DIR)/python. It turns
-# the module on in $(BUILD_DIR), so `make test` then runs its tests too.
+# The Python module alone (`make build` and `make test` build it too):
+# import it with PYTHONPATH=$(BUILD_DIR)/python.
 python: configure
-	@cmake -S . -B $(BUILD_DIR) -DSPATIALPIN_BUILD_PYTHON=ON >/dev/null
 	@cmake --build $(BUILD_DIR) -j $(JOBS) --target spatialpin_python
 
 demo: cli

@@ -1,4 +1,4 @@
-// The C++ side of python/bench_binding.py: the same calls timed without
+// The C++ side of python/benchmarks/bench_binding.py: the same calls timed without
 // Python, so the benchmark can state the binding's own overhead.
 
 #include <pybind11/stl/filesystem.h>

@@ -30,11 +30,13 @@ struct PyFrame {
 };
 
 // A scene with what later calls need: the frame it came from (mask colours
-// for compare), and the VLM conversation when it was built with one.
+// for compare), and the VLM conversation when it was built with one, with
+// the pipeline that owns the conversation's VLM client.
 struct PyScene {
   Scene scene;
   std::optional<Frame> frame;
   std::shared_ptr<VlmPipeline> conversation;
+  std::shared_ptr<const ScenePipeline> pipeline;
 };
 
 py::object ToPython(const nlohmann::json& j);

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "bindings.h"
+#include "spatialpin/eval/vqa/pipeline_answerers.h"
 #include "spatialpin/eval/vqa/vqa_runner.h"
 #include "spatialpin/synth/synth_dataset.h"
 #include "spatialpin/util/error.h"
@@ -51,15 +52,15 @@ void RegisterData(py::module_& m) {
         const auto questions = vqa::ReadBenchmark(bench);
         if (questions.empty()) throw Error(bench.string() + ": the benchmark holds no questions");
         const PipelineOptions options = OptionsFromKwargs(kwargs, "eval_vqa");
-        vqa::Answerer answer = vqa::AnswerFromGeometry;
-        std::string answerer_name = "geometric";
+        const PythonProgress progress;
+        const auto pipeline = Released([&] { return std::make_unique<ScenePipeline>(options); });
+        vqa::PipelineScenes scenes(*pipeline);
+        vqa::Answerer answer;
+        std::string answerer_name = "python";
         if (py::isinstance<py::str>(answerer)) {
-          if (answerer.cast<std::string>() != "geometric")
-            throw Error(fmt::format("eval_vqa: answerer '{}': expected \"geometric\" or a callable "
-                                    "(question dict, [Scene]) -> reply text",
-                                    answerer.cast<std::string>()));
+          answerer_name = answerer.cast<std::string>();
+          answer = scenes.Named(answerer_name);
         } else if (PyCallable_Check(answerer.ptr())) {
-          answerer_name = "python";
           // Python code answers one question at a time, under the GIL.
           answer = [&answerer](const vqa::BenchQuestion& q, const std::vector<const Scene*>& scenes) {
             py::gil_scoped_acquire acquire;
@@ -82,16 +83,11 @@ void RegisterData(py::module_& m) {
             }
           };
         } else {
-          throw py::type_error("eval_vqa: answerer: expected \"geometric\" or a callable");
+          throw py::type_error("eval_vqa: answerer: expected \"geometric\", \"vlm\" or a callable");
         }
-        const PythonProgress progress;
-        const auto pipeline = Released([&] { return std::make_unique<ScenePipeline>(options); });
         const vqa::VqaRun run = Released([&] {
-          const vqa::SceneProvider provider = [&](const fs::path& frame) {
-            return pipeline->LoadOrReconstruct(frame).scene;
-          };
           progress(fmt::format("{} questions", questions.size()));
-          vqa::VqaRun r = vqa::RunVqa(questions, provider, answer, {.jobs = jobs});
+          vqa::VqaRun r = vqa::RunVqa(questions, std::ref(scenes), answer, {.jobs = jobs});
           if (out) {
             nlohmann::json config = pipeline->Describe();
             config["bench"] = bench.string();
@@ -106,8 +102,8 @@ void RegisterData(py::module_& m) {
       py::arg("bench"), py::arg("answerer") = "geometric", py::arg("out") = py::none(), py::arg("jobs") = 1,
       R"(Answers and scores a VQA benchmark (`spatialpin eval vqa`): a questions .jsonl or a synth folder.
 
-answerer: "geometric" (the direct-3D baseline) or a callable (question: dict, scenes: [Scene]) -> reply text,
-scored as the paper scores a VLM's reply. out: also write results.jsonl, summary.json, summary.md there.
+answerer: "geometric" (the direct-3D baseline), "vlm" (the VLM after the progressive prompting; give vlm=)
+or a callable (question: dict, scenes: [Scene]) -> reply text, scored as the paper scores a VLM's reply. out: also write results.jsonl, summary.json, summary.md there.
 Keyword options are reconstruct's. Returns the metrics: {"all": {...}, "<category>": {...}, ...}.)");
 }
 

@@ -14,6 +14,7 @@
 
 #include "bindings.h"
 #include <pybind11/eigen.h>
+#include "spatialpin/image/image_io.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::python {
@@ -48,11 +49,7 @@ cv::Mat DepthFromArray(const py::array& depth, std::optional<double> scale_m, co
     keep.append(a);
   }
   // As LoadFrame: NaN, inf and negative pixels are invalid (0); copied only when there are some.
-  cv::Mat invalid = (m != m) | (m < 0) | (m == std::numeric_limits<float>::infinity());
-  if (cv::countNonZero(invalid) > 0) {
-    m = m.clone();
-    m.setTo(0, invalid);
-  }
+  if (!cv::checkRange(m, /*quiet=*/true, nullptr, 0.0, std::numeric_limits<float>::max())) m = SanitizeDepth(m);
   if (cv::countNonZero(m > 0) == 0)
     throw Error("Frame: depth: has no valid depth (every pixel is 0, NaN, inf or negative)");
   return m;
@@ -87,7 +84,8 @@ FrameObject ObjectFromDict(const py::handle& value, int index) {
 std::shared_ptr<PyFrame> FrameFromArrays(const py::array& rgb, const std::optional<py::array>& depth,
                                          const std::optional<Eigen::Matrix3d>& K, std::optional<double> depth_scale_m,
                                          const std::optional<py::list>& objects, const std::optional<py::dict>& masks,
-                                         const std::optional<py::dict>& meshes) {
+                                         const std::optional<py::dict>& meshes,
+                                         const std::optional<py::dict>& amodal_masks) {
   auto f = std::make_shared<PyFrame>();
   Frame& frame = f->frame;
   if (rgb.ndim() != 3 || rgb.shape(2) != 3 || !py::isinstance<py::array_t<std::uint8_t>>(rgb))
@@ -117,6 +115,11 @@ std::shared_ptr<PyFrame> FrameFromArrays(const py::array& rgb, const std::option
       frame.masks[id] = MaskFromArray(value, size, fmt::format("masks[{}]", id));
       unnamed.insert(id);
     }
+  if (amodal_masks)
+    for (const auto& [key, value] : *amodal_masks) {
+      const int id = key.cast<int>();
+      frame.amodal_masks[id] = MaskFromArray(value, size, fmt::format("amodal_masks[{}]", id));
+    }
   if (meshes)
     for (const auto& [key, value] : *meshes) {
       const int id = key.cast<int>();
@@ -140,23 +143,30 @@ py::object View(const cv::Mat& m, const py::object& owner) {
   return py::array_t<std::uint8_t>({m.rows, m.cols}, {m.step[0], sizeof(std::uint8_t)}, m.ptr<std::uint8_t>(), owner);
 }
 
+py::dict MaskDict(const std::map<int, cv::Mat>& masks, const py::object& owner) {
+  py::dict out;
+  for (const auto& [id, mask] : masks) out[py::int_(id)] = View(mask, owner).attr("astype")("bool");
+  return out;
+}
+
 }  // namespace
 
 void RegisterFrame(py::module_& m) {
   using namespace pybind11::literals;
   py::class_<PyFrame, std::shared_ptr<PyFrame>>(m, "Frame", R"(One image and what came with it.
 
-Frame(rgb, depth=None, K=None, depth_scale_m=None, objects=None, masks=None, meshes=None)
+Frame(rgb, depth=None, K=None, depth_scale_m=None, objects=None, masks=None, meshes=None, amodal_masks=None)
   rgb     H x W x 3 uint8, RGB order
   depth   H x W float32 metres (shared, not copied), or uint16 in units of depth_scale_m (default 0.001)
   K       3 x 3 intrinsics; None: the intrinsics backend estimates them
   objects [{"id": int, "name": str, "description": str, "box": [x, y, w, h]}]; only id is required
   masks   {id: H x W bool}: visible masks
   meshes  {id: path}: object meshes (.ply, .obj, .glb)
+  amodal_masks {id: H x W bool}: occlusion-free masks, when known (synthetic ground truth)
 Frame.load(path) reads a frame folder. Bad input raises spatialpin.Error naming the part.)")
       .def(py::init(&FrameFromArrays), py::arg("rgb"), py::arg("depth") = py::none(), py::arg("K") = py::none(),
            py::arg("depth_scale_m") = py::none(), py::arg("objects") = py::none(), py::arg("masks") = py::none(),
-           py::arg("meshes") = py::none())
+           py::arg("meshes") = py::none(), py::arg("amodal_masks") = py::none())
       .def_static(
           "load",
           [](const std::filesystem::path& path) {
@@ -200,14 +210,11 @@ Frame.load(path) reads a frame folder. Bad input raises spatialpin.Error naming 
           },
           "The objects as dicts (id, name, description, box).")
       .def_property_readonly(
-          "masks",
-          [](py::object self) {
-            py::dict out;
-            for (const auto& [id, mask] : self.cast<const PyFrame&>().frame.masks)
-              out[py::int_(id)] = View(mask, self).attr("astype")("bool");
-            return out;
-          },
+          "masks", [](py::object self) { return MaskDict(self.cast<const PyFrame&>().frame.masks, self); },
           "{id: H x W bool} visible masks (copies).")
+      .def_property_readonly(
+          "amodal_masks", [](py::object self) { return MaskDict(self.cast<const PyFrame&>().frame.amodal_masks, self); },
+          "{id: H x W bool} occlusion-free masks (copies), when the frame has them.")
       .def_property_readonly(
           "meshes",
           [](const PyFrame& f) {

@@ -18,13 +18,14 @@ namespace {
 namespace fs = std::filesystem;
 
 // A scene built by `pipeline`, the frame and conversation kept.
-std::shared_ptr<PyScene> ReconstructFrame(const ScenePipeline& pipeline, const PyFrame& frame) {
+std::shared_ptr<PyScene> ReconstructFrame(const std::shared_ptr<const ScenePipeline>& pipeline, const PyFrame& frame) {
   const PythonProgress progress;
-  SceneResult r = Released([&] { return pipeline.Reconstruct(frame.frame, progress.Hook()); });
+  SceneResult r = Released([&] { return pipeline->Reconstruct(frame.frame, progress.Hook()); });
   auto s = std::make_shared<PyScene>();
   s->scene = std::move(r.scene);
   s->frame = std::move(r.frame);
   s->conversation = std::move(r.conversation);
+  if (s->conversation) s->pipeline = pipeline;
   return s;
 }
 
@@ -97,9 +98,11 @@ void RegisterScene(py::module_& m) {
       .def("to_json", [](const PyScene& s) { return ToPython(SceneToJson(s.scene)); }, "scene.json as a dict.")
       .def(
           "save",
-          [](PyScene& s, const fs::path& path) {
+          [](const PyScene& s, const fs::path& path) {
             Released([&] {
-              WriteSceneFolder(s.scene, path);
+              // A copy: writing records the mesh paths in the scene, and the Python object stays as it was.
+              Scene written = s.scene;
+              WriteSceneFolder(written, path);
               return 0;
             });
           },
@@ -118,22 +121,28 @@ void RegisterScene(py::module_& m) {
         return fmt::format("<spatialpin.Scene {} objects ({} ok), {}>", s.scene.objects.size(), ok, s.scene.frame_source);
       });
 
-  py::class_<ScenePipeline>(m, "Pipeline", R"(The pipeline with its backends built once, for many frames.
+  py::class_<ScenePipeline, std::shared_ptr<ScenePipeline>>(m, "Pipeline", R"(The pipeline with its backends built once, for many frames.
 
 Pipeline(**options) takes the options of spatialpin.reconstruct.)")
       .def(py::init([](const py::kwargs& kwargs) {
              const PipelineOptions options = OptionsFromKwargs(kwargs, "Pipeline");
-             return Released([&] { return std::make_unique<ScenePipeline>(options); });
+             return Released([&] { return std::make_shared<ScenePipeline>(options); });
            }))
-      .def("reconstruct", &ReconstructFrame, py::arg("frame"), "The frame to a scene (see spatialpin.reconstruct).")
+      .def(
+          "reconstruct",
+          [](const std::shared_ptr<ScenePipeline>& pipeline, const PyFrame& frame) {
+            return ReconstructFrame(pipeline, frame);
+          },
+          py::arg("frame"), "The frame to a scene (see spatialpin.reconstruct).")
       .def("describe", [](const ScenePipeline& p) { return ToPython(p.Describe()); }, "The effective configuration.");
 
   m.def(
       "reconstruct",
       [](const PyFrame& frame, const py::kwargs& kwargs) {
         const PipelineOptions options = OptionsFromKwargs(kwargs, "reconstruct");
-        const auto pipeline = Released([&] { return std::make_unique<ScenePipeline>(options); });
-        return ReconstructFrame(*pipeline, frame);
+        const std::shared_ptr<const ScenePipeline> pipeline =
+            Released([&] { return std::make_shared<ScenePipeline>(options); });
+        return ReconstructFrame(pipeline, frame);
       },
       py::arg("frame"), R"(One frame to a metric 3D scene: what `spatialpin scene` does.
 

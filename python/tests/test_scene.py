@@ -8,6 +8,23 @@ import spatialpin as sp
 from conftest import FAST
 
 
+def assert_same_json(a, b, path="scene"):
+    """Equal structure and text; numbers equal to 1e-12 relative."""
+    assert type(a) is type(b), path
+    if isinstance(a, dict):
+        assert a.keys() == b.keys(), path
+        for k in a:
+            assert_same_json(a[k], b[k], f"{path}.{k}")
+    elif isinstance(a, list):
+        assert len(a) == len(b), path
+        for i, (x, y) in enumerate(zip(a, b)):
+            assert_same_json(x, y, f"{path}[{i}]")
+    elif isinstance(a, float):
+        assert a == pytest.approx(b, rel=1e-12, abs=1e-12), path
+    else:
+        assert a == b, path
+
+
 def test_objects_carry_their_geometry_as_arrays(scene):
     assert len(scene.objects) == 3 and all(o.ok for o in scene.objects)
     for o in scene.objects:
@@ -32,9 +49,17 @@ def test_save_and_load_round_trip(scene, tmp_path):
     scene.save(tmp_path / "s")
     assert (tmp_path / "s" / "scene.glb").exists()
     loaded = sp.Scene.load(tmp_path / "s")
-    assert loaded.to_json() == scene.to_json()
+    # The folder records where each mesh went; the poses come back to the last bits (a
+    # rotation is kept as a quaternion).
+    expected = scene.to_json()
+    for o in expected["objects"]:
+        if o["status"] == "ok":
+            o["mesh"]["path"] = f"meshes/obj_{o['id']}.ply"
+    assert_same_json(loaded.to_json(), expected)
     loaded.save(tmp_path / "t")
-    assert (tmp_path / "s" / "scene.json").read_bytes() == (tmp_path / "t" / "scene.json").read_bytes()
+    assert_same_json(sp.Scene.load(tmp_path / "t").to_json(), loaded.to_json())
+    # Saving leaves the scene in memory as it was.
+    assert all(o["mesh"]["path"] == "" for o in scene.to_json()["objects"])
 
 
 def test_to_glb_writes_a_gltf_binary(scene, tmp_path):
@@ -45,7 +70,7 @@ def test_to_glb_writes_a_gltf_binary(scene, tmp_path):
 def test_scene_from_arrays_equals_the_scene_from_the_folder(frame_dir, tmp_path):
     loaded = sp.Frame.load(frame_dir)
     from_arrays = sp.Frame(loaded.rgb, loaded.depth.copy(), loaded.K, objects=loaded.objects, masks=loaded.masks,
-                           meshes=loaded.meshes)
+                           meshes=loaded.meshes, amodal_masks=loaded.amodal_masks)
     from_arrays.dir = str(frame_dir)  # what scene.json records as frame_dir
     sp.reconstruct(loaded, **FAST).save(tmp_path / "folder")
     sp.reconstruct(from_arrays, **FAST).save(tmp_path / "arrays")

@@ -1,7 +1,5 @@
 #include <cstdio>
-#include <map>
-#include <memory>
-#include <mutex>
+#include <functional>
 #include <string>
 
 #include <fmt/format.h>
@@ -10,6 +8,7 @@
 #include "spatialpin/cli/commands.h"
 #include "spatialpin/util/output_dir.h"
 #include "spatialpin/pipeline/scene_pipeline.h"
+#include "spatialpin/eval/vqa/pipeline_answerers.h"
 #include "spatialpin/eval/vqa/vqa_runner.h"
 #include "spatialpin/util/error.h"
 
@@ -48,35 +47,8 @@ void RegisterEvalVqaCommand(CLI::App& eval) {
     a->flags.vlm = a->flags.vlm || use_vlm;
     const ScenePipeline pipeline(ToPipelineOptions(a->flags, *cmd));
     PrepareOutputDir(a->out, "summary.json", a->force, a->bench);
-    // Each frame's VLM conversation, kept for its questions.
-    struct Conversation {
-      std::mutex mutex;
-      std::shared_ptr<VlmPipeline> pipeline;
-    };
-    std::map<std::filesystem::path, std::unique_ptr<Conversation>> conversations;
-    std::mutex conversations_mutex;
-    const vqa::SceneProvider provider = [&](const std::filesystem::path& frame) {
-      SceneResult r = pipeline.LoadOrReconstruct(frame);
-      if (r.conversation) {
-        auto c = std::make_unique<Conversation>();
-        c->pipeline = r.conversation;
-        const std::lock_guard lock(conversations_mutex);
-        conversations[frame] = std::move(c);
-      }
-      return std::move(r.scene);
-    };
-    const vqa::Answerer vlm_answerer = [&](const vqa::BenchQuestion& q, const std::vector<const Scene*>&) {
-      if (q.frames.size() != 1) throw Error(q.id + ": two-image questions go to the geometric answerer");
-      Conversation* c = nullptr;
-      {
-        const std::lock_guard lock(conversations_mutex);
-        c = conversations.at(q.frames[0]).get();
-      }
-      const std::lock_guard lock(c->mutex);
-      return c->pipeline->Ask(q.question).answer;
-    };
-    const vqa::VqaRun run = vqa::RunVqa(
-        questions, provider, use_vlm ? vlm_answerer : vqa::Answerer(vqa::AnswerFromGeometry), {.jobs = a->jobs});
+    vqa::PipelineScenes scenes(pipeline);
+    const vqa::VqaRun run = vqa::RunVqa(questions, std::ref(scenes), scenes.Named(a->answerer), {.jobs = a->jobs});
     nlohmann::json config = pipeline.Describe();
     config["bench"] = a->bench;
     config["answerer"] = a->answerer;

@@ -1,7 +1,7 @@
 """The Python binding's overhead over the same C++ calls (issue 18's targets: <= 5 % for reconstruct on
 the demo scene, <= 20 us per ask call over 1,000 calls).
 
-    PYTHONPATH=build/python /usr/bin/python3 python/bench_binding.py [--repeats 3]
+    PYTHONPATH=build/python /usr/bin/python3 python/benchmarks/bench_binding.py [--repeats 3]
 
 The demo scene is `make demo`'s sample (synth seed 7, 4-5 objects, 640x480). Prints one JSON document.
 """
