@@ -9,6 +9,7 @@
 #include "bindings.h"
 #include "spatialpin/eval/vqa/pipeline_answerers.h"
 #include "spatialpin/eval/vqa/vqa_runner.h"
+#include "spatialpin/models/registry.h"
 #include "spatialpin/synth/synth_dataset.h"
 #include "spatialpin/util/error.h"
 
@@ -51,10 +52,16 @@ void RegisterData(py::module_& m) {
          const py::kwargs& kwargs) {
         const auto questions = vqa::ReadBenchmark(bench);
         if (questions.empty()) throw Error(bench.string() + ": the benchmark holds no questions");
-        const PipelineOptions options = OptionsFromKwargs(kwargs, "eval_vqa");
+        PipelineOptions options = OptionsFromKwargs(kwargs, "eval_vqa");
+        // The VLM-alone baseline asks a VLM of its own: the scenes need none.
+        std::unique_ptr<Vlm> baseline;
+        if (py::isinstance<py::str>(answerer) && answerer.cast<std::string>() == "vlm-only" && options.vlm) {
+          baseline = MakeVlm(*options.vlm);
+          options.vlm.reset();
+        }
         const PythonProgress progress;
         const auto pipeline = Released([&] { return std::make_unique<ScenePipeline>(options); });
-        vqa::PipelineScenes scenes(*pipeline);
+        vqa::PipelineScenes scenes(*pipeline, baseline.get());
         vqa::Answerer answer;
         std::string answerer_name = "python";
         if (py::isinstance<py::str>(answerer)) {
@@ -83,7 +90,7 @@ void RegisterData(py::module_& m) {
             }
           };
         } else {
-          throw py::type_error("eval_vqa: answerer: expected \"geometric\", \"vlm\" or a callable");
+          throw py::type_error("eval_vqa: answerer: expected \"geometric\", \"vlm\", \"vlm-only\" or a callable");
         }
         const vqa::VqaRun run = Released([&] {
           progress(fmt::format("{} questions", questions.size()));
@@ -102,8 +109,9 @@ void RegisterData(py::module_& m) {
       py::arg("bench"), py::arg("answerer") = "geometric", py::arg("out") = py::none(), py::arg("jobs") = 1,
       R"(Answers and scores a VQA benchmark (`spatialpin eval vqa`): a questions .jsonl or a synth folder.
 
-answerer: "geometric" (the direct-3D baseline), "vlm" (the VLM after the progressive prompting; give vlm=)
-or a callable (question: dict, scenes: [Scene]) -> reply text, scored as the paper scores a VLM's reply. out: also write results.jsonl, summary.json, summary.md there.
+answerer: "geometric" (the direct-3D baseline), "vlm" (the VLM with SpatialPIN's context; give vlm=),
+"vlm-only" (the VLM alone: image(s) and question; give vlm=) or a callable (question: dict, scenes: [Scene])
+-> reply text, scored as the paper scores a VLM's reply. out: also write results.jsonl, summary.json, summary.md there.
 Keyword options are reconstruct's. Returns the metrics: {"all": {...}, "<category>": {...}, ...}.)");
 }
 

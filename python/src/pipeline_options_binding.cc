@@ -29,12 +29,13 @@ VlmOptions VlmFromPython(const py::handle& value, const std::string& what) {
     else if (k == "max_tokens") o.max_tokens = v.cast<int>();
     else if (k == "timeout") o.http.timeout_s = v.cast<double>();
     else if (k == "max_image_side") o.max_image_side = v.cast<int>();
+    else if (k == "reprompts") o.reprompts = v.cast<int>();
     else if (k == "record") o.record_dir = Str(v);
     else if (k == "replay") o.replay_dir = Str(v);
     else
       throw py::type_error(fmt::format(
           "{}: vlm: unknown option '{}' (base_url, model, temperature, max_tokens, timeout, max_image_side, "
-          "record, replay)",
+          "reprompts, record, replay)",
           what, k));
   }
   return o;

@@ -29,6 +29,8 @@ class ScriptedVlm(http.server.ThreadingHTTPServer):
             return "Visual cues: a table from the side.\nSpatial data: wide and shallow.\nConclusion: horizontal"
         if "Question about this scene:" in prompt:
             return "Reasoning: from the numbers.\nAnswer: 12 cm"
+        if "in the image alone" in prompt:
+            return "Reasoning: it looks that way.\nAnswer: 9 cm"
         return "Two things stand on a table."
 
 
@@ -72,6 +74,17 @@ def test_eval_vqa_with_the_vlm_answerer(vlm, tmp_path):
     asked = [p for p in vlm.prompts if "Question about this scene:" in p]
     assert len(asked) == len(one_image)
     assert json.loads((tmp_path / "out" / "summary.json").read_text())["config"]["answerer"] == "vlm"
+
+
+def test_eval_vqa_with_the_vlm_alone(vlm, tmp_path):
+    sp.synth(tmp_path / "d", 1, 3, min_objects=2, max_objects=2, width=320, height=240)
+    sp.eval_vqa(tmp_path / "d", answerer="vlm-only", out=tmp_path / "out", icosphere_level=1, threads=2,
+                vlm={"base_url": vlm.base_url, "model": "test-model"})
+    results = [json.loads(line) for line in (tmp_path / "out" / "results.jsonl").read_text().splitlines()]
+    assert results and all(r["reply"] == "9 cm" for r in results)
+    # The baseline sees no progressive prompting and no 3D context.
+    assert len(vlm.prompts) == len(results)
+    assert not any("spatial context" in p for p in vlm.prompts)
 
 
 def test_the_vlm_answerer_needs_a_vlm(tmp_path):

@@ -9,6 +9,7 @@
 
 #include "spatialpin/util/file_bytes.h"
 #include "spatialpin/reason/geometric_answerer.h"
+#include "spatialpin/reason/vlm_pipeline.h"
 #include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 
@@ -37,6 +38,15 @@ void BuildFrame(const BatchItem& item, const fs::path& dir, const BatchOptions& 
       r.answered += answer.type != Answer::Type::kNotTemplate;
     } catch (const Error& e) {
       record = {{"question", q}, {"error", e.what()}};
+    }
+    // With --vlm the frame's conversation answers too, through the pipeline's rate limiter.
+    if (result.conversation) {
+      try {
+        const VlmAnswer a = result.conversation->Ask(q);
+        record["vlm"] = {{"answer", a.answer}, {"reasoning", a.reasoning}};
+      } catch (const Error& e) {
+        record["vlm"] = {{"error", e.what()}};
+      }
     }
     answers += record.dump() + "\n";
   }

@@ -12,6 +12,7 @@
 #include "spatialpin/scene/scene_json.h"
 #include "spatialpin/util/expect_error_test.h"
 #include "spatialpin/util/temp_dir_test.h"
+#include "spatialpin/models/backends/fake_openai_server_test.h"  // last: httplib
 
 namespace spatialpin::batch {
 namespace {
@@ -79,6 +80,39 @@ TEST_F(BatchRunner, WritesWhatSceneAndAskGiveForEveryFrame) {
     EXPECT_FALSE(r.resumed);
   }
   EXPECT_FALSE(fs::exists(dir_ / "out" / ("." + items[0].name + ".partial")));
+}
+
+TEST_F(BatchRunner, WithAVlmEachQuestionIsAlsoPutToTheFramesConversation) {
+  std::vector<BatchItem> items = Items();
+  items.resize(1);
+  const nlohmann::json objects_json = nlohmann::json::parse(ReadFileBytes(items[0].frame / "objects.json"));
+  std::string objects;
+  for (size_t i = 0; i < objects_json.size(); ++i)
+    objects += "Object " + std::to_string(i) + ": name=thing; color=red; texture=matte; location=centre\n";
+  std::vector<spatialpin::testing::ScriptedReply> script = {
+      {200, spatialpin::testing::CompletionBody(objects)},
+      {200, spatialpin::testing::CompletionBody("Visual cues: a table.\nConclusion: horizontal")},
+      {200, spatialpin::testing::CompletionBody("Things stand on a table.")}};
+  for (size_t k = 0; k < items[0].questions.size(); ++k)
+    script.push_back({200, spatialpin::testing::CompletionBody("Answer: " + std::to_string(k + 1) + " cm")});
+  spatialpin::testing::FakeOpenAiServer vlm(script);
+  PipelineOptions po;
+  po.reconstruct = testing::FastReconstruct();
+  po.vlm = VlmOptions{.base_url = vlm.BaseUrl(), .model = "test-model"};
+  const ScenePipeline pipeline(po);
+  BatchOptions options;
+  options.pipeline = &pipeline;
+  const BatchReport report = RunBatch(items, dir_ / "out", options);
+  ASSERT_TRUE(report.frames[0].ok) << report.frames[0].reason;
+  const auto lines = Lines(dir_ / "out" / report.frames[0].name / "answers.jsonl");
+  ASSERT_EQ(lines.size(), items[0].questions.size());
+  const auto received = vlm.received();
+  ASSERT_EQ(received.size(), 3 + items[0].questions.size());
+  for (size_t k = 0; k < lines.size(); ++k) {
+    EXPECT_EQ(nlohmann::json::parse(lines[k])["vlm"]["answer"], std::to_string(k + 1) + " cm");
+    EXPECT_THAT(received[3 + k].body["messages"].back()["content"].dump(),
+                HasSubstr("Question about this scene: " + items[0].questions[k]));
+  }
 }
 
 TEST_F(BatchRunner, ABadFrameFailsAloneWithItsReason) {

@@ -154,7 +154,7 @@ TEST_F(BatchCli, TheVlmStagesRunPerFrameUnderTheRateLimitAndReplayOffline) {
   std::vector<FakeOpenAiServer::Received> received;
   {
     // Shard 0/2 is scene_0000 and scene_0002.
-    FakeOpenAiServer server(std::vector<ScriptedReply>(6, {200, CompletionBody(reply)}));
+    FakeOpenAiServer server(std::vector<ScriptedReply>(8, {200, CompletionBody(reply)}));
     const CliResult r =
         RunCli(fmt::format("batch {} -o {} --shard 0/2 {} --vlm-base-url {} --vlm-record {}", Quote(manifest),
                            Quote(dir_ / "live"), vlm, server.BaseUrl(), Quote(dir_ / "cassette")),
@@ -162,13 +162,13 @@ TEST_F(BatchCli, TheVlmStagesRunPerFrameUnderTheRateLimitAndReplayOffline) {
     ASSERT_EQ(r.code, 0) << r.err;
     received = server.received();
   }
-  // Objects, canonicalization and context for each frame, each with its image.
-  ASSERT_EQ(received.size(), 6u);
+  // Objects, canonicalization and context for each frame, each with its image, then its question.
+  ASSERT_EQ(received.size(), 8u);
   for (const auto& q : received) EXPECT_THAT(q.body["messages"].dump(), HasSubstr("data:image/png;base64,"));
-  // A token every 1/rps s after the first: the sixth request cannot come
-  // sooner than 5/rps after the first one's token (less the first's trip).
+  // A token every 1/rps s after the first: the eighth request cannot come
+  // sooner than 7/rps after the first one's token (less the first's trip).
   const double span = std::chrono::duration<double>(received.back().at - received.front().at).count();
-  EXPECT_GE(span, 4 / kRps) << "6 requests at most " << kRps << " per second";
+  EXPECT_GE(span, 6 / kRps) << "8 requests at most " << kRps << " per second";
 
   // Offline, the whole dataset: the recorded frames replay their context;
   // scene_0001 was never recorded and fails alone, saying so.

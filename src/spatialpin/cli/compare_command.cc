@@ -18,6 +18,7 @@
 #include "spatialpin/reason/change_answers.h"
 #include "spatialpin/reason/object_association.h"
 #include "spatialpin/reason/scene_compare.h"
+#include "spatialpin/reason/vlm_questions.h"
 #include "spatialpin/scene/scene_folder.h"
 #include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
@@ -63,7 +64,9 @@ void RegisterCompareCommand(CLI::App& app) {
   cmd->add_option("b", args->b, "After: a frame folder or a `spatialpin scene` output")->required();
   cmd->add_option("-q,--question", args->questions, "A question about the change (repeatable)");
   cmd->add_option("-o,--out", args->out, "Output folder: change.json, answers.jsonl, a/ and b/ for reconstructed frames");
-  AddSceneFlags(cmd, &args->flags, /*with_vlm=*/false);  // for frame folders, as `spatialpin scene`
+  // For frame folders, as `spatialpin scene`; with --vlm the questions also go to the VLM with
+  // both images, both contexts and the camera change.
+  AddSceneFlags(cmd, &args->flags);
   cmd->add_flag("--no-color", args->no_color, "Associate objects without their mean colours");
   cmd->add_flag("--force", args->force, "Write into a non-empty output folder");
   cmd->add_flag("--json", args->json, "Print the change and the answers as JSON");
@@ -88,11 +91,23 @@ void RegisterCompareCommand(CLI::App& app) {
     const SceneChange change = CompareScenes(a.scene, b.scene, colors_a, colors_b);
     std::vector<ChangeAnswer> answers;
     for (const auto& q : args->questions) answers.push_back(AnswerChangeQuestion(change, q));
+    std::vector<VlmAnswer> vlm_answers;
+    if (pipeline.vlm() && !args->questions.empty()) {
+      for (const auto* r : {&a, &b})
+        if (!r->frame)
+          throw Error(fmt::format("{}: its frame folder '{}' does not load, so there is no image for the VLM",
+                                  (r == &a ? args->a : args->b), r->scene.frame_dir));
+      for (const auto& q : args->questions)
+        vlm_answers.push_back(AskAboutChange(*pipeline.vlm(), a.frame->rgb, a.scene, b.frame->rgb, b.scene, change, q,
+                                             pipeline.VlmConversationOptions()));
+    }
 
     nlohmann::json answers_json = nlohmann::json::array();
     for (size_t i = 0; i < answers.size(); ++i) {
       nlohmann::json j = ChangeAnswerToJson(answers[i]);
       j["question"] = args->questions[i];
+      if (!vlm_answers.empty())
+        j["vlm"] = {{"answer", vlm_answers[i].answer}, {"reasoning", vlm_answers[i].reasoning}};
       answers_json.push_back(j);
     }
     const nlohmann::json change_json = SceneChangeToJson(change);
@@ -113,9 +128,11 @@ void RegisterCompareCommand(CLI::App& app) {
         std::printf("note: %s: its frame folder '%s' does not load, so no colours\n",
                     (r == &a ? args->a : args->b).c_str(), r->scene.frame_dir.c_str());
     PrintSummary(change);
-    for (size_t i = 0; i < answers.size(); ++i)
+    for (size_t i = 0; i < answers.size(); ++i) {
       std::printf("Q: %s\nA: %s\n   %s\n", args->questions[i].c_str(), answers[i].text.c_str(),
                   answers[i].evidence.c_str());
+      if (!vlm_answers.empty()) std::printf("VLM: %s\n", vlm_answers[i].answer.c_str());
+    }
     if (!out.empty()) std::printf("wrote %s/change.json%s\n", out.c_str(), answers.empty() ? "" : " and answers.jsonl");
   });
 }

@@ -32,6 +32,7 @@ nlohmann::json VlmSection(const SceneFlags& f) {
           {"temperature", o.temperature ? nlohmann::json(*o.temperature) : nlohmann::json()},
           {"max_tokens", o.max_tokens ? nlohmann::json(*o.max_tokens) : nlohmann::json()},
           {"max_image_side", o.max_image_side},
+          {"reprompts", o.reprompts},
           {"timeout_s", o.http.timeout_s},
           {"record_dir", o.record_dir},
           {"replay_dir", o.replay_dir}};

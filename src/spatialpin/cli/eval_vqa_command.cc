@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include <fmt/format.h>
@@ -10,6 +11,7 @@
 #include "spatialpin/pipeline/scene_pipeline.h"
 #include "spatialpin/eval/vqa/pipeline_answerers.h"
 #include "spatialpin/eval/vqa/vqa_runner.h"
+#include "spatialpin/models/registry.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::cli {
@@ -30,9 +32,11 @@ void RegisterEvalVqaCommand(CLI::App& eval) {
       ->required()
       ->check(CLI::ExistingPath);
   cmd->add_option("--answerer", a->answerer,
-                  "geometric: from the 3D scene alone (the paper's direct-3D baseline) | vlm: the VLM after the "
-                  "progressive prompting (needs --vlm-replay or a VLM server; implies --vlm)")
-      ->check(CLI::IsMember({"geometric", "vlm"}));
+                  "geometric: from the 3D scenes alone (the paper's direct-3D baseline) | vlm: the VLM with "
+                  "SpatialPIN (after the progressive prompting; two-image questions with both images, both contexts "
+                  "and the camera change; implies --vlm) | vlm-only: the VLM alone, the image(s) and the question. "
+                  "The VLM answerers need --vlm-replay or a VLM server")
+      ->check(CLI::IsMember({"geometric", "vlm", "vlm-only"}));
   cmd->add_option("-j,--jobs", a->jobs, "Scenes reconstructed and questions answered in parallel")
       ->check(CLI::PositiveNumber);
   AddSceneFlags(cmd, &a->flags);
@@ -43,11 +47,12 @@ void RegisterEvalVqaCommand(CLI::App& eval) {
   cmd->callback([a, cmd] {
     const auto questions = vqa::ReadBenchmark(a->bench);
     if (questions.empty()) throw Error(a->bench + ": the benchmark holds no questions");
-    const bool use_vlm = a->answerer == "vlm";
-    a->flags.vlm = a->flags.vlm || use_vlm;
+    a->flags.vlm = a->flags.vlm || a->answerer == "vlm";
     const ScenePipeline pipeline(ToPipelineOptions(a->flags, *cmd));
+    // The baseline asks a VLM of its own: the scenes need none.
+    const std::unique_ptr<Vlm> baseline = a->answerer == "vlm-only" ? MakeVlm(a->flags.vlm_options) : nullptr;
     PrepareOutputDir(a->out, "summary.json", a->force, a->bench);
-    vqa::PipelineScenes scenes(pipeline);
+    vqa::PipelineScenes scenes(pipeline, baseline.get());
     const vqa::VqaRun run = vqa::RunVqa(questions, std::ref(scenes), scenes.Named(a->answerer), {.jobs = a->jobs});
     nlohmann::json config = pipeline.Describe();
     config["bench"] = a->bench;

@@ -42,7 +42,7 @@ TEST_F(RunTasks, TheTasksStagePlansWhatItCanAndTheReportShowsEveryOutcome) {
   });
   FakeOpenAiServer server(script);
   const auto r = RunCli("run " + Quote(dir_ / "synth" / "scene_0000") + " --tasks --no-video -o " + Quote(dir_ / "out") +
-                            " --plain-progress --vlm-base-url " + server.BaseUrl() + " --vlm-model m",
+                            " --plain-progress --vlm-base-url " + server.BaseUrl() + " --vlm-model m --vlm-reprompts 0",
                         dir_);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(server.received().size(), 6u);

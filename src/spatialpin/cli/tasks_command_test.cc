@@ -72,7 +72,8 @@ TEST_F(TasksCommand, ProposesPlansEveryTaskAndReplaysOffline) {
       {200,
        CompletionBody("1. rotate_self: Rotate Manipulating Object [0] around its local axis [z] by [90] degrees.")},
   });
-  const std::string common = "tasks " + Quote(frame) + " --object 0 --no-video ";
+  // Each reply in its turn: no re-asking (tested below) shifts them.
+  const std::string common = "tasks " + Quote(frame) + " --object 0 --no-video --vlm-reprompts 0 ";
   {
     FakeOpenAiServer server(script);
     const auto r = RunCli(common + "-o " + Quote(dir_ / "live") + " --vlm-base-url " + server.BaseUrl() +
@@ -144,7 +145,7 @@ TEST_F(TasksCommand, AnUnusableTasksReplyFailsNamingTheStage) {
   FakeOpenAiServer server(
       {{200, CompletionBody("Two objects stand on a table.")}, {200, CompletionBody("What a lovely table.")}});
   const auto r = RunCli("tasks " + Quote(dir_ / "scene") + " --object 1 -o " + Quote(dir_ / "out") +
-                            " --vlm-base-url " + server.BaseUrl() + " --vlm-model m",
+                            " --vlm-base-url " + server.BaseUrl() + " --vlm-model m --vlm-reprompts 0",
                         dir_);
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.out, HasSubstr("VLM stage 'tasks'"));
@@ -152,6 +153,28 @@ TEST_F(TasksCommand, AnUnusableTasksReplyFailsNamingTheStage) {
   EXPECT_THAT(r.err, HasSubstr("no task could be planned"));
   const nlohmann::json summary = ReadJsonFile(dir_ / "out" / "tasks.json");
   EXPECT_THAT(summary["objects"][0]["error"].get<std::string>(), HasSubstr("VLM stage 'tasks'"));
+}
+
+TEST_F(TasksCommand, AMotionPlanThatDoesNotParseIsAskedAgainWithTheComplaint) {
+  ASSERT_EQ(RunCli("synth --scenes 1 --seed 4 --min-objects 2 --max-objects 2 -o " + Quote(dir_ / "synth"), dir_).code,
+            0);
+  ASSERT_EQ(RunCli("scene " + Quote(dir_ / "synth" / "scene_0000") + " -o " + Quote(dir_ / "scene"), dir_).code, 0);
+  FakeOpenAiServer server(
+      {{200, CompletionBody("Two objects stand on a table.")},
+       {200, CompletionBody("Task name: Spin in place\nManipulating object: 1\nInteracting object: 1\n"
+                            "Description: Turn object 1 a quarter turn.")},
+       {200, CompletionBody("I would carefully pick it up and see what happens.")},
+       {200, CompletionBody("1. rotate_self: Rotate Manipulating Object [1] around its local axis [z] by [90] degrees.")}});
+  const auto r = RunCli("tasks " + Quote(dir_ / "scene") + " --object 1 --no-video -o " + Quote(dir_ / "out") +
+                            " --vlm-base-url " + server.BaseUrl() + " --vlm-model m",
+                        dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("1 of 1 tasks planned"));
+  const auto received = server.received();
+  ASSERT_EQ(received.size(), 4u);
+  const std::string again = received[3].body["messages"].back().dump();
+  EXPECT_THAT(again, HasSubstr("could not be read"));
+  EXPECT_THAT(again, HasSubstr("motion plan"));
 }
 
 }  // namespace

@@ -1,14 +1,18 @@
 // The progressive-prompting flow from the command line, against a real
 // OpenAI-compatible server on loopback: record a run, replay it offline.
 
+#include <cmath>
 #include <filesystem>
 #include <string>
+
+#include <Eigen/Core>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "spatialpin/cli/cli_run_test.h"
+#include "spatialpin/util/file_bytes.h"
 #include "spatialpin/util/temp_dir_test.h"
 #include "spatialpin/models/backends/fake_openai_server_test.h"  // last: httplib
 
@@ -68,6 +72,30 @@ TEST_F(VlmFlow, AskRecordsThenReplaysOffline) {
   ASSERT_EQ(scene.code, 0) << scene.err;
   EXPECT_EQ(ReadFileBytes(dir_ / "scene" / "vlm_context.txt"), "Two objects stand on a table, side by side.\n");
   EXPECT_TRUE(fs::exists(dir_ / "scene" / "vlm_transcript.json"));
+}
+
+// A camera pitched 36 degrees down at the table, and a VLM that calls the
+// shot "horizontal": the support plane still defines up (planning treats the
+// table as a floor at constant height), and the scene records both.
+TEST_F(VlmFlow, AShotAngleCannotTiltTheGravityFrameOfASupportPlane) {
+  ASSERT_EQ(RunCli("synth --scenes 1 --seed 1 --min-objects 2 --max-objects 2 -o " + Quote(dir_ / "synth"), dir_).code, 0);
+  const fs::path frame = dir_ / "synth" / "scene_0000";
+  const nlohmann::json gt = nlohmann::json::parse(ReadFileBytes(frame / "gt.json"));
+  ASSERT_GT(gt["pitch_deg"].get<double>(), 30.0);
+  FakeOpenAiServer server(TwoObjectSceneReplies());  // its shot angle: horizontal
+  const auto r = RunCli("scene " + Quote(frame) + " -o " + Quote(dir_ / "scene") + " --vlm --vlm-base-url " +
+                            server.BaseUrl() + " --vlm-model test-model --icosphere-level 1",
+                        dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json scene = nlohmann::json::parse(ReadFileBytes(dir_ / "scene" / "scene.json"));
+  EXPECT_EQ(scene["frame_source"], "support-plane (shot angle: horizontal)");
+  // World up in camera coordinates: the third row of camera_from_world, i.e. of world_from_camera's rotation.
+  Eigen::Vector3d up_est, up_gt;
+  for (int i = 0; i < 3; ++i) {
+    up_est[i] = scene["world_from_camera"]["matrix"][2][i].get<double>();
+    up_gt[i] = gt["world_from_camera"]["matrix"][2][i].get<double>();
+  }
+  EXPECT_GT(up_est.normalized().dot(up_gt.normalized()), std::cos(1.0 * M_PI / 180));
 }
 
 }  // namespace

@@ -25,8 +25,15 @@ void AddVlmOptions(CLI::App* cmd, VlmOptions* options) {
       ->capture_default_str()
       ->group(group);
   cmd->add_option("--vlm-max-image-side", options->max_image_side,
-                  "Shrink images to this longer side in pixels before sending (0: as they are)")
+                  "Shrink images to this longer side in pixels before sending (0: as they are; the paper's "
+                  "640 x 480 by default)")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str()
+      ->group(group);
+  cmd->add_option("--vlm-reprompts", options->reprompts,
+                  "Ask again this many times, with the parser's complaint, when a reply cannot be read")
+      ->check(CLI::Range(0, 5))
+      ->capture_default_str()
       ->group(group);
   auto* record = cmd->add_option("--vlm-record", options->record_dir,
                                  "Store every request and reply as a cassette in DIR")

@@ -42,7 +42,10 @@ struct VlmOptions {
   std::string model;                 // also selects the model a replay hashes with
   std::optional<double> temperature;  // overrides every request's
   std::optional<int> max_tokens;      // overrides every request's
-  int max_image_side = 0;             // > 0: images shrunk to this longer side before sending
+  // > 0: images shrunk to this longer side before sending (the paper sends
+  // 640 x 480); 0: as they are.
+  int max_image_side = 640;
+  int reprompts = 2;  // a reply the stage cannot read is asked again this many times
   HttpRetryOptions http{.timeout_s = 120, .connect_timeout_s = 10};
   std::string record_dir;  // store every request and reply as a cassette here
   std::string replay_dir;  // answer from the cassettes here: no network, no environment

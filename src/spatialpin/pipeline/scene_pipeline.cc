@@ -103,6 +103,8 @@ ScenePipeline::ScenePipeline(const PipelineOptions& o) : opt_(o.reconstruct) {
     vlm_ = MakeVlm(*o.vlm);
     active_vlm_ = vlm_.get();
     vlm_pipeline_options_.ablation = ablation_;
+    vlm_pipeline_options_.reprompts = o.vlm->reprompts;
+    vlm_max_image_side_ = o.vlm->max_image_side;
   }
 }
 
@@ -219,7 +221,7 @@ std::shared_ptr<VlmPipeline> ScenePipeline::ContextConversation(const Scene& sce
 }
 
 nlohmann::json ScenePipeline::Describe() const {
-  return {{"depth", models_.depth.spec},
+  nlohmann::json d = {{"depth", models_.depth.spec},
           {"intrinsics", models_.intrinsics.spec},
           {"segmenter", models_.segmenter.spec},
           {"detector", models_.detector.spec},
@@ -228,6 +230,11 @@ nlohmann::json ScenePipeline::Describe() const {
           {"ablation", ToString(ablation_)},
           {"vlm", vlm_ ? vlm_->Name() : std::string("none")},
           {"seed", opt_.seed}};
+  if (vlm_) {
+    d["vlm_max_image_side"] = vlm_max_image_side_;
+    d["vlm_reprompts"] = vlm_pipeline_options_.reprompts;
+  }
+  return d;
 }
 
 void WriteContextFiles(const Scene& scene, const cv::Mat& rgb, const fs::path& dir) {

@@ -79,6 +79,8 @@ class ScenePipeline {
   void LimitVlmRate(TokenBucket& bucket);
 
   const Vlm* vlm() const { return active_vlm_; }
+  // The options every conversation of this pipeline gets (ablation, reprompts).
+  const VlmPipelineOptions& VlmConversationOptions() const { return vlm_pipeline_options_; }
   Ablation ablation() const { return ablation_; }
   nlohmann::json Describe() const;  // the effective configuration (no secrets)
 
@@ -94,6 +96,7 @@ class ScenePipeline {
   std::unique_ptr<Vlm> vlm_;
   std::unique_ptr<Vlm> rate_limited_vlm_;  // vlm_ behind the bucket, after LimitVlmRate
   const Vlm* active_vlm_ = nullptr;        // the one conversations use
+  int vlm_max_image_side_ = 0;
   VlmPipelineOptions vlm_pipeline_options_;
 };
 

@@ -41,13 +41,16 @@ nlohmann::json PlanTask(const VlmPipeline& vlm, const SceneFolder& folder, const
                            {"folder", dir.filename().string()}};
   try {
     fs::create_directories(dir);
-    const std::string reply = vlm.PlanMotion(folder.scene, task);
-    WriteFileAtomic(dir / "motion_reply.txt", reply);
     const std::string what = fmt::format("task '{}' motion plan ({})", task.name, (dir / "motion_reply.txt").string());
-    MotionPlan parsed = ParseMotionPlanText(reply, what);
+    // A plan that does not parse or does not fit the scene is asked again with the complaint;
+    // motion_reply.txt holds the last reply. Such a plan keeps no plan.json; one without a path does.
+    MotionPlan parsed;
+    vlm.PlanMotion(folder.scene, task, [&](const std::string& text) {
+      WriteFileAtomic(dir / "motion_reply.txt", text);
+      parsed = ParseMotionPlanText(text, what);
+      ValidateMotionPlan(parsed, folder.scene, task.manipulating, what);
+    });
     if (parsed.task_name.empty()) parsed.task_name = task.name;
-    // A plan that does not fit the scene keeps no plan.json; one without a path does.
-    ValidateMotionPlan(parsed, folder.scene, task.manipulating, what);
     WriteJsonFileAtomic(dir / "plan.json", MotionPlanToJson(parsed));
     const PlannedTask planned = PlanTask(parsed, folder.scene, task.manipulating, what, options);
     const MotionPlan& plan = planned.plan;

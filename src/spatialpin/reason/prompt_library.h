@@ -17,11 +17,16 @@ inline constexpr std::string_view kStageObjects = "objects";            // objec
 inline constexpr std::string_view kStageCanonicalize = "canonicalize";  // perspective canonicalization
 inline constexpr std::string_view kStageContext = "context";            // objects and spatial context understanding
 inline constexpr std::string_view kStageAnswer = "answer";              // a spatial question
+// One-shot questions outside the conversation (vlm_questions.h).
+inline constexpr std::string_view kStageAnswerImageOnly = "answer_image_only";  // the VLM alone: image(s), question
+inline constexpr std::string_view kStageAnswerChange = "answer_change";  // IrSD: both images and contexts, camera change
 // Robot tasks (appendix "Task Proposal", "Axes-Constrained Motion Planning"),
 // after the context stage like a question.
 inline constexpr std::string_view kStageTasks = "tasks";                // tasks for one manipulating object
 inline constexpr std::string_view kStageMotion = "motion";              // a task's motion plan
 inline constexpr std::string_view kStageGrasp = "grasp";                // pick and stack: grip, grasp and drop height
+// Not a stage: the follow-up sent when a stage's reply does not parse.
+inline constexpr std::string_view kReprompt = "reprompt";
 
 // Every prompt the binary holds, by stage name, sorted.
 std::vector<std::string> PromptStages();

@@ -20,6 +20,10 @@ const std::map<std::string, std::map<std::string, std::string>> kStageValues = {
     {"canonicalize", {{"objects", "Object 0: mug"}, {"scene_size", "1 x 2 x 3"}, {"scene_extent", "width: ..."}}},
     {"context", {{"context", "Obj 0 (mug) spatial context: ..."}, {"max_words", "150"}}},
     {"answer", {{"question", "Is the mug left of the book?"}}},
+    {"answer_image_only", {{"images", "The attached image shows a scene."}, {"question", "Is the mug left of the book?"}}},
+    {"answer_change", {{"context_a", "Obj 0 (mug) ..."}, {"context_b", "Obj 0 (mug) ... later"},
+                       {"change", "The camera moved 3.0 cm"}, {"question", "Did the mug move?"}}},
+    {"reprompt", {{"problem", "no shot angle concluded"}}},
     {"tasks", {{"objects", "Object 0: mug\nObject 1: bowl"}, {"object", "0"}, {"object_name", "mug"},
                {"task_mix", "Propose three tasks."}}},
     {"motion", {{"task_name", "Pour"}, {"description", "Pour the mug into the bowl."}, {"object", "0"},
@@ -29,10 +33,12 @@ const std::map<std::string, std::map<std::string, std::string>> kStageValues = {
 };
 
 TEST(PromptLibrary, EveryStageHasANonEmptyPromptCompiledIn) {
-  EXPECT_THAT(PromptStages(), ::testing::UnorderedElementsAre("answer", "canonicalize", "context", "grasp", "motion", "objects",
-                                                         "regions", "system", "tasks"));
+  EXPECT_THAT(PromptStages(),
+              ::testing::UnorderedElementsAre("answer", "answer_change", "answer_image_only", "canonicalize", "context",
+                                              "grasp", "motion", "objects", "regions", "reprompt", "system", "tasks"));
   for (std::string_view stage : {kStageSystem, kStageRegions, kStageObjects, kStageCanonicalize, kStageContext, kStageAnswer,
-                                 kStageTasks, kStageMotion, kStageGrasp}) {
+                                 kStageAnswerImageOnly, kStageAnswerChange, kStageTasks, kStageMotion, kStageGrasp,
+                                 kReprompt}) {
     const std::string_view text = PromptTemplate(stage);
     EXPECT_GT(text.size(), 100u) << stage;
     EXPECT_EQ(text.find('\0'), std::string_view::npos) << stage;

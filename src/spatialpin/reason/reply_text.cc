@@ -23,7 +23,7 @@ void EraseAll(std::string& s, std::string_view what) {
 [[noreturn]] void Fail(std::string_view stage, const std::string& problem, std::string_view reply) {
   std::string quoted(reply.substr(0, kMaxQuotedReply));
   if (reply.size() > kMaxQuotedReply) quoted += fmt::format("... ({} more characters)", reply.size() - kMaxQuotedReply);
-  throw Error(fmt::format("VLM stage '{}': {}; reply: \"{}\"", stage, problem, quoted));
+  throw ReplyError(fmt::format("VLM stage '{}': {}; reply: \"{}\"", stage, problem, quoted), problem);
 }
 
 std::string Trim(std::string_view s, std::string_view chars) {

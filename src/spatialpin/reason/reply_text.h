@@ -11,9 +11,23 @@
 #include <utility>
 #include <vector>
 
+#include "spatialpin/util/error.h"
+
 namespace spatialpin::reply {
 
-// Throws spatialpin::Error "VLM stage '<stage>': <problem>; reply: "<first 600 characters>"".
+// A reply a stage's parser cannot read. what() is "VLM stage '<stage>':
+// <problem>; reply: "<first 600 characters>""; problem() alone is what the
+// model is told when it is asked again.
+class ReplyError : public Error {
+ public:
+  ReplyError(const std::string& message, std::string problem) : Error(message), problem_(std::move(problem)) {}
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string problem_;
+};
+
+// Throws ReplyError.
 [[noreturn]] void Fail(std::string_view stage, const std::string& problem, std::string_view reply);
 
 std::string Trim(std::string_view s, std::string_view chars = " \t\r\n");

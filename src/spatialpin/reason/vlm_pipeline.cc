@@ -1,10 +1,14 @@
 #include "spatialpin/reason/vlm_pipeline.h"
 
+#include <functional>
+
 #include <fmt/format.h>
 
 #include "spatialpin/models/backends/vlm_image.h"
 #include "spatialpin/reason/context_text.h"
 #include "spatialpin/reason/prompt_library.h"
+#include "spatialpin/reason/reply_text.h"
+#include "spatialpin/reason/vlm_send.h"
 #include "spatialpin/reason/region_names.h"
 #include "spatialpin/scene/axes_overlay.h"
 #include "spatialpin/util/error.h"
@@ -64,14 +68,15 @@ VlmMessage VlmPipeline::UserTurn(std::string text, std::vector<VlmImage> images)
   return {"user", std::move(text), std::move(images)};
 }
 
-std::string VlmPipeline::Send(std::string_view stage, const VlmMessage& user) const {
+template <class Parse>
+auto VlmPipeline::SendParsed(std::string_view stage, const VlmMessage& user, const Parse& parse) const {
   VlmRequest request;
   request.stage = std::string(stage);
   request.messages = history_;
   request.messages.push_back(user);
   request.temperature = options_.temperature;
   request.max_tokens = options_.max_tokens;
-  return vlm_.Complete(request).text;
+  return spatialpin::SendParsed(vlm_, std::move(request), options_.reprompts, parse);
 }
 
 void VlmPipeline::Record(Step done, VlmMessage user, std::string reply) {
@@ -88,8 +93,9 @@ std::vector<std::string> VlmPipeline::NameMarkedRegions(const cv::Mat& marked, i
   VlmMessage user = UserTurn(FillPrompt(kStageRegions, {{"count", std::to_string(count)},
                                                         {"last", std::to_string(count - 1)}}),
                              {EncodeVlmImage(marked)});
-  std::string reply = Send(kStageRegions, user);
-  std::vector<std::string> names = ParseRegionNamesReply(reply, count);
+  auto [reply, names] = SendParsed(kStageRegions, user, [count](const std::string& r) {
+    return ParseRegionNamesReply(r, count);
+  });
   image_sent_ = true;
   history_.push_back(std::move(user));
   history_.push_back({"assistant", std::move(reply), {}});
@@ -108,9 +114,8 @@ const std::vector<VlmObject>& VlmPipeline::UnderstandObjects(const std::vector<F
   }
   VlmMessage user = UserTurn(
       FillPrompt(kStageObjects, {{"width", std::to_string(bgr_.cols)}, {"height", std::to_string(bgr_.rows)}}), {});
-  std::string reply = Send(kStageObjects, user);
-  // Parsed before it is recorded: a rejected reply leaves the stage to retry.
-  objects_ = ParseObjectsReply(reply);
+  auto [reply, objects] = SendParsed(kStageObjects, user, ParseObjectsReply);
+  objects_ = std::move(objects);
   Record(kObjectsDone, std::move(user), std::move(reply));
   return objects_;
 }
@@ -132,8 +137,8 @@ ShotAngle VlmPipeline::Canonicalize(const Eigen::Vector3d& lo, const Eigen::Vect
                   {"scene_size", fmt::format("{} x {} x {}", Cm(size.x()), Cm(size.y()), Cm(size.z()))},
                   {"scene_extent", extent}}),
       {});
-  std::string reply = Send(kStageCanonicalize, user);
-  canonicalization_ = ParseCanonicalizeReply(reply);
+  auto [reply, canonicalization] = SendParsed(kStageCanonicalize, user, ParseCanonicalizeReply);
+  canonicalization_ = std::move(canonicalization);
   Record(kCanonicalizeDone, std::move(user), std::move(reply));
   return canonicalization_->angle;
 }
@@ -144,19 +149,20 @@ const std::string& VlmPipeline::UnderstandContext(const Scene& scene) {
                                                         {"max_words", std::to_string(options_.context_max_words)}});
   // The axes image is the input image drawn over, so it stands in for it.
   VlmMessage user{"user", prompt, {EncodeVlmImage(DrawObjectAxes(bgr_, scene))}};
-  std::string reply = Send(kStageContext, user);
-  context_ = ParseContextReply(reply);
+  auto [reply, context] = SendParsed(kStageContext, user, ParseContextReply);
+  context_ = std::move(context);
   Record(kContextDone, std::move(user), std::move(reply));
   return context_;
 }
 
-std::string VlmPipeline::SendAfterContext(std::string_view stage, std::string prompt) const {
+template <class Parse>
+auto VlmPipeline::SendAfterContext(std::string_view stage, std::string prompt, const Parse& parse) const {
   if (step_ != kContextDone) throw Error(fmt::format("VLM pipeline: stage '{}' needs stage 'context' first", stage));
-  return Send(stage, {"user", std::move(prompt), {}});
+  return SendParsed(stage, {"user", std::move(prompt), {}}, parse).second;
 }
 
 VlmAnswer VlmPipeline::Ask(const std::string& question) const {
-  return ParseAnswerReply(SendAfterContext(kStageAnswer, FillPrompt(kStageAnswer, {{"question", question}})));
+  return SendAfterContext(kStageAnswer, FillPrompt(kStageAnswer, {{"question", question}}), ParseAnswerReply);
 }
 
 TasksReply VlmPipeline::ProposeTasks(const Scene& scene, int object) const {
@@ -178,18 +184,32 @@ TasksReply VlmPipeline::ProposeTasks(const Scene& scene, int object) const {
                                                       {"object", std::to_string(object)},
                                                       {"object_name", manipulating.name},
                                                       {"task_mix", mix}});
-  return ParseTasksReply(SendAfterContext(kStageTasks, prompt), object);
+  return SendAfterContext(kStageTasks, prompt, [object](const std::string& r) { return ParseTasksReply(r, object); });
 }
 
-std::string VlmPipeline::PlanMotion(const Scene& scene, const ProposedTask& task) const {
+std::string VlmPipeline::PlanMotion(const Scene& scene, const ProposedTask& task,
+                                    const std::function<void(const std::string&)>& check) const {
   const SceneObject& manipulating = OkObject(scene, task.manipulating, kStageMotion);
   const SceneObject& target = OkObject(scene, task.interacting, kStageMotion);
-  return SendAfterContext(kStageMotion, FillPrompt(kStageMotion, {{"task_name", task.name},
-                                                                  {"description", task.description},
-                                                                  {"object", std::to_string(manipulating.id)},
-                                                                  {"object_name", manipulating.name},
-                                                                  {"target", std::to_string(target.id)},
-                                                                  {"target_name", target.name}}));
+  // The plan's parser lives with the planner; its complaint is re-asked like any parser's.
+  const auto checked = [&check](const std::string& reply) {
+    try {
+      if (check) check(reply);
+    } catch (const reply::ReplyError&) {
+      throw;
+    } catch (const Error& e) {
+      throw reply::ReplyError(fmt::format("VLM stage 'motion': {}", e.what()), e.what());
+    }
+    return reply;
+  };
+  return SendAfterContext(kStageMotion,
+                          FillPrompt(kStageMotion, {{"task_name", task.name},
+                                                    {"description", task.description},
+                                                    {"object", std::to_string(manipulating.id)},
+                                                    {"object_name", manipulating.name},
+                                                    {"target", std::to_string(target.id)},
+                                                    {"target_name", target.name}}),
+                          checked);
 }
 
 GraspReply VlmPipeline::ReasonGrasp(const Scene& scene, int pick, int onto) const {
@@ -199,12 +219,14 @@ GraspReply VlmPipeline::ReasonGrasp(const Scene& scene, int pick, int onto) cons
     return fmt::format("{} x {} x {} cm (width x depth x height)", FormatFixed(kCmPerM * x.size_m.x(), 1),
                        FormatFixed(kCmPerM * x.size_m.y(), 1), FormatFixed(kCmPerM * x.size_m.z(), 1));
   };
-  return ParseGraspReply(SendAfterContext(kStageGrasp, FillPrompt(kStageGrasp, {{"pick", std::to_string(p.id)},
-                                                                                {"pick_name", p.name},
-                                                                                {"pick_size", size(p)},
-                                                                                {"onto", std::to_string(o.id)},
-                                                                                {"onto_name", o.name},
-                                                                                {"onto_size", size(o)}})));
+  return SendAfterContext(kStageGrasp,
+                          FillPrompt(kStageGrasp, {{"pick", std::to_string(p.id)},
+                                                   {"pick_name", p.name},
+                                                   {"pick_size", size(p)},
+                                                   {"onto", std::to_string(o.id)},
+                                                   {"onto_name", o.name},
+                                                   {"onto_size", size(o)}}),
+                          ParseGraspReply);
 }
 
 std::string SegmentDescription(const VlmObject& o, const AblationSwitches& switches) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,9 @@ struct VlmPipelineOptions {
   double temperature = 0;
   int max_tokens = 1024;
   int context_max_words = 150;  // length asked of the context paragraph
+  // A reply the stage's parser rejects is answered with the parser's
+  // complaint and asked again, at most this many times.
+  int reprompts = 2;
 };
 
 // The paper's progressive prompting as one conversation with a VLM:
@@ -37,7 +41,10 @@ struct VlmPipelineOptions {
 // Each request holds the system prompt, then every earlier stage's prompt and
 // raw reply (user and assistant turns), then the new prompt. The input image
 // goes with the first stage sent (objects, or canonicalize when the objects
-// stage is ablated); the axes image with the context stage. Stages run in
+// stage is ablated); the axes image with the context stage. A reply that
+// does not parse is followed by the parser's complaint and the request is
+// asked again (VlmPipelineOptions::reprompts); only the turn that parsed is
+// kept in the history. Stages run in
 // this order, each at most once; a stage may be left out (Ask on a saved
 // scene needs only UnderstandContext), but never run after a later one, and
 // Ask needs UnderstandContext. Ablated stages send nothing. Errors are
@@ -90,7 +97,10 @@ class VlmPipeline {
   // conversation up to the context stage and nothing of the others.
   TasksReply ProposeTasks(const Scene& scene, int object) const;
   // The model's motion plan for `task`, as text for ParseMotionPlanText.
-  std::string PlanMotion(const Scene& scene, const ProposedTask& task) const;
+  // `check` (the planner's parser and validation) throws spatialpin::Error
+  // for a plan it cannot use; that complaint is re-asked like a parser's.
+  std::string PlanMotion(const Scene& scene, const ProposedTask& task,
+                         const std::function<void(const std::string&)>& check = {}) const;
   // Grip, grasp height and drop height for stacking `pick` on `onto`.
   GraspReply ReasonGrasp(const Scene& scene, int pick, int onto) const;
 
@@ -107,10 +117,14 @@ class VlmPipeline {
   void CheckCanRun(Step done, const char* stage) const;
   // A user turn; the input image goes first in it when no image was sent yet.
   VlmMessage UserTurn(std::string text, std::vector<VlmImage> images) const;
-  // The history plus `user`, sent as `stage`; returns the reply text.
-  std::string Send(std::string_view stage, const VlmMessage& user) const;
+  // The history plus `user`, sent as `stage`; returns the reply that `parse`
+  // read and what it read. A ReplyError from `parse` is answered with its
+  // complaint and the request is sent again, up to options_.reprompts times.
+  template <class Parse>
+  auto SendParsed(std::string_view stage, const VlmMessage& user, const Parse& parse) const;
   // A request after the context stage that is not kept in the history.
-  std::string SendAfterContext(std::string_view stage, std::string prompt) const;
+  template <class Parse>
+  auto SendAfterContext(std::string_view stage, std::string prompt, const Parse& parse) const;
   // Keeps a stage's turns once its reply parsed.
   void Record(Step done, VlmMessage user, std::string reply);
 

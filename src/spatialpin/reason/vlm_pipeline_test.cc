@@ -10,45 +10,19 @@
 
 #include "spatialpin/reason/context_text.h"
 #include "spatialpin/reason/prompt_library.h"
+#include "spatialpin/reason/scripted_vlm_test.h"
 #include "spatialpin/scene/axes_overlay.h"
 #include "spatialpin/util/expect_error_test.h"
 
 namespace spatialpin {
 namespace {
 
+using spatialpin::testing::Script;
+using spatialpin::testing::ScriptedVlm;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using spatialpin::testing::ErrorOf;
-
-// An in-process Vlm that answers each stage from a script and keeps every
-// request it was sent.
-using Script = std::map<std::string, std::deque<std::string>>;  // stage -> replies in turn
-
-class ScriptedVlm : public Vlm {
- public:
-  explicit ScriptedVlm(Script replies) : replies_(std::move(replies)) {}
-  std::string Name() const override { return "scripted"; }
-  VlmReply Complete(const VlmRequest& request) const override {
-    requests_.push_back(request);
-    auto it = replies_.find(request.stage);
-    if (it == replies_.end() || it->second.empty())
-      throw Error("scripted VLM: no reply left for stage '" + request.stage + "'");
-    VlmReply reply{it->second.front(), "scripted-model", 10, 5};
-    if (it->second.size() > 1) it->second.pop_front();  // the last reply repeats
-    return reply;
-  }
-  const std::vector<VlmRequest>& Requests() const { return requests_; }
-  std::vector<std::string> Stages() const {
-    std::vector<std::string> s;
-    for (const VlmRequest& r : requests_) s.push_back(r.stage);
-    return s;
-  }
-
- private:
-  mutable Script replies_;
-  mutable std::vector<VlmRequest> requests_;
-};
 
 const char* kObjectsReply =
     "Here you go:\n"
@@ -192,17 +166,47 @@ TEST(VlmPipeline, QuestionsDoNotSeeEachOther) {
   for (const VlmMessage& m : req[4].messages) EXPECT_THAT(m.text, Not(HasSubstr("first?")));
 }
 
-TEST(VlmPipeline, BadReplyNamesTheStageKeepsNoTurnAndCanBeRetried) {
+TEST(VlmPipeline, AnUnreadableReplyIsAskedAgainWithTheParsersComplaint) {
   const ScriptedVlm vlm({{"objects", {kObjectsReply}},
                          {"canonicalize", {"Visual cues: a table.\nConclusion: could be anything", kCanonReply}}});
   VlmPipeline pipeline(vlm, TestImage());
   pipeline.UnderstandObjects();
+  EXPECT_EQ(pipeline.Canonicalize({0, 0, 0}, {1, 1, 1}), ShotAngle::kTopDown);
+  ASSERT_THAT(vlm.Stages(), ElementsAre("objects", "canonicalize", "canonicalize"));
+  // The second request: the first one, its unreadable reply, and the parser's complaint.
+  const std::vector<VlmMessage>& again = vlm.Requests()[2].messages;
+  ASSERT_THAT(Roles(again), ElementsAre("system", "user", "assistant", "user", "assistant", "user"));
+  EXPECT_EQ(again[4].text, "Visual cues: a table.\nConclusion: could be anything");
+  EXPECT_THAT(again[5].text, HasSubstr("could not be read: no shot angle concluded"));
+  EXPECT_THAT(again[5].text, Not(HasSubstr("reply: \"")));  // the complaint, not the quoted reply
+  EXPECT_TRUE(again[5].images.empty());
+  // Only the turn that parsed is kept for later stages.
+  ASSERT_EQ(pipeline.History().size(), 5u);
+  EXPECT_EQ(pipeline.History()[4].text, kCanonReply);
+}
+
+TEST(VlmPipeline, AStageFailsAfterItsRepromptsNamingItAndCanBeRetried) {
+  const ScriptedVlm vlm({{"objects", {kObjectsReply}},
+                         {"canonicalize", {"Conclusion: sideways", "Conclusion: sideways", "Conclusion: maybe",
+                                           kCanonReply}}});
+  VlmPipeline pipeline(vlm, TestImage());
+  pipeline.UnderstandObjects();
   const std::string e = ErrorOf([&] { pipeline.Canonicalize({0, 0, 0}, {1, 1, 1}); });
   EXPECT_THAT(e, HasSubstr("VLM stage 'canonicalize'"));
-  EXPECT_THAT(e, HasSubstr("Conclusion: could be anything"));
+  EXPECT_THAT(e, HasSubstr("Conclusion: maybe"));  // the last reply
+  EXPECT_THAT(e, HasSubstr("(asked 3 times)"));
+  EXPECT_EQ(vlm.Requests().size(), 4u);
   EXPECT_EQ(pipeline.History().size(), 3u);
   EXPECT_EQ(pipeline.Canonicalize({0, 0, 0}, {1, 1, 1}), ShotAngle::kTopDown);
-  EXPECT_EQ(pipeline.History().size(), 5u);
+}
+
+TEST(VlmPipeline, WithoutRepromptsABadReplyFailsAtOnce) {
+  const ScriptedVlm vlm(Script{{"objects", {"I see a nice kitchen.", kObjectsReply}}});
+  VlmPipeline pipeline(vlm, TestImage(), {.reprompts = 0});
+  const std::string e = ErrorOf([&] { pipeline.UnderstandObjects(); });
+  EXPECT_THAT(e, HasSubstr("I see a nice kitchen."));
+  EXPECT_THAT(e, Not(HasSubstr("asked")));
+  EXPECT_EQ(vlm.Requests().size(), 1u);
 }
 
 TEST(VlmPipeline, BadObjectsReplyNamesTheStage) {

@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "spatialpin/reason/vlm_pipeline.h"
 #include "spatialpin/scene/scene.h"
 
 namespace spatialpin::serve {
@@ -16,6 +17,9 @@ namespace spatialpin::serve {
 struct ServedScene {
   Scene scene;
   std::string vlm_context;  // the VLM's context paragraph; "" without a VLM
+  // The VLM conversation after its context stage, for /v1/ask's "vlm"
+  // answerer; null without a VLM. Ask() is const: requests share it.
+  std::shared_ptr<const VlmPipeline> conversation;
 };
 
 // The server's scenes, by id, at most `capacity` of them: adding one past

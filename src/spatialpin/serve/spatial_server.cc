@@ -127,7 +127,7 @@ struct SpatialServer::Impl {
     ServedScene served;
     try {
       SceneResult r = options.pipeline->Reconstruct(frame.dir());
-      served = {std::move(r.scene), r.conversation ? r.conversation->Context() : ""};
+      served = {std::move(r.scene), r.conversation ? r.conversation->Context() : "", std::move(r.conversation)};
     } catch (const std::exception& e) {
       throw ApiError(422, "cannot_reconstruct", frame.Explain(e.what()));
     }
@@ -180,20 +180,34 @@ struct SpatialServer::Impl {
     if (body.contains("scene_id") == body.contains("scene"))
       throw ApiError(400, "bad_request", "give exactly one of \"scene_id\" and \"scene\" (scene.json's schema)");
     const std::vector<std::string> questions = Questions(at);
+    const std::string answerer = body.contains("answerer") ? at["answerer"].String() : "geometric";
+    if (answerer != "geometric" && answerer != "vlm")
+      throw ApiError(400, "bad_request", fmt::format("request field 'answerer': '{}': expected geometric or vlm", answerer));
     json out = json::object();
     std::shared_ptr<const Scene> scene;
+    std::shared_ptr<const VlmPipeline> conversation;
     if (body.contains("scene_id")) {
       out["scene_id"] = at["scene_id"].String();
       const auto served = FindScene(out["scene_id"]);
       scene = std::shared_ptr<const Scene>(served, &served->scene);
+      conversation = served->conversation;
     } else {
       scene = std::make_shared<const Scene>(SceneFromJson(body["scene"], "request field 'scene'"));
     }
+    if (answerer == "vlm" && !conversation)
+      throw ApiError(400, "no_vlm",
+                     "answerer 'vlm' asks the conversation of a scene this server made with its VLM (serve --vlm); "
+                     "this scene has none");
     json answers = json::array();
     for (const std::string& q : questions) {
       try {
-        answers.push_back(AnswerToJson(q, AnswerGeometric(*scene, q)));
-      } catch (const Error& e) {  // names an object the scene lacks or could not reconstruct
+        if (answerer == "vlm") {
+          const VlmAnswer a = conversation->Ask(q);
+          answers.push_back({{"question", q}, {"answerer", "vlm"}, {"text", a.answer}, {"reasoning", a.reasoning}});
+        } else {
+          answers.push_back(AnswerToJson(q, AnswerGeometric(*scene, q)));
+        }
+      } catch (const Error& e) {  // names an object the scene lacks or could not reconstruct; the VLM failed
         answers.push_back({{"question", q}, {"error", {{"code", "unanswerable"}, {"message", e.what()}}}});
       }
     }

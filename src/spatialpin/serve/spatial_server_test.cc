@@ -25,7 +25,7 @@
 #include "spatialpin/util/temp_dir_test.h"
 
 #include <tiny_gltf.h>
-#include <httplib.h>  // last
+#include "spatialpin/models/backends/fake_openai_server_test.h"  // last: httplib
 
 namespace spatialpin::serve {
 namespace {
@@ -61,7 +61,7 @@ class Server : public spatialpin::testing::TempDirTest {
   }
 
   void Start(ServerOptions options = {}) {
-    options.pipeline = &batch::testing::FastPipeline();
+    if (!options.pipeline) options.pipeline = &batch::testing::FastPipeline();
     server_ = std::make_unique<SpatialServer>(std::move(options));
     port_ = server_->Bind("127.0.0.1", 0);
     thread_ = std::thread([this] { server_->Listen(); });
@@ -393,6 +393,49 @@ double Percentile(std::vector<double> v, double p) {
 // Concurrent clients, each posting its own frame and asking about it: every
 // answer must be its own scene's (no cross-talk). The latencies are printed
 // (the README quotes them), not asserted.
+TEST_F(Server, TheVlmAnswererAsksTheConversationOfTheScene) {
+  const int n = static_cast<int>(json::parse(ReadFileBytes(Frame(0) / "objects.json")).size());
+  std::string objects;
+  for (int i = 0; i < n; ++i)
+    objects += fmt::format("Object {}: name=thing {}; color=red; texture=matte; location=centre\n", i, i);
+  spatialpin::testing::FakeOpenAiServer vlm(
+      {{200, spatialpin::testing::CompletionBody(objects)},
+       {200, spatialpin::testing::CompletionBody("Visual cues: a table.\nConclusion: horizontal")},
+       {200, spatialpin::testing::CompletionBody("Things stand on a table.")},
+       {200, spatialpin::testing::CompletionBody("Reasoning: from the numbers.\nAnswer: 9 cm")}});
+  PipelineOptions po;
+  po.reconstruct = batch::testing::FastReconstruct();
+  po.vlm = VlmOptions{.base_url = vlm.BaseUrl(), .model = "test-model"};
+  const ScenePipeline pipeline(po);
+  ServerOptions options;
+  options.pipeline = &pipeline;
+  Start(options);
+  auto c = Client();
+  const auto posted = c.Post("/v1/scene", PartsOf(Frame(0)));
+  ASSERT_TRUE(posted);
+  ASSERT_EQ(posted->status, 200) << posted->body;
+  const json body = json::parse(posted->body);
+  EXPECT_EQ(body["vlm_context"], "Things stand on a table.");
+  const std::string question = FirstQuestion(0);
+  const json ask = {{"scene_id", body["scene_id"]}, {"questions", {question}}, {"answerer", "vlm"}};
+  const auto asked = c.Post("/v1/ask", ask.dump(), "application/json");
+  ASSERT_TRUE(asked);
+  ASSERT_EQ(asked->status, 200) << asked->body;
+  const json answer = json::parse(asked->body)["answers"][0];
+  EXPECT_EQ(answer["answerer"], "vlm");
+  EXPECT_EQ(answer["text"], "9 cm");
+  EXPECT_EQ(answer["reasoning"], "from the numbers.");
+  ASSERT_EQ(vlm.received().size(), 4u);
+  EXPECT_THAT(vlm.received()[3].body["messages"].back()["content"].dump(),
+              HasSubstr("Question about this scene: " + question));
+  // A scene given inline has no conversation; an unknown answerer is refused.
+  const json inline_scene = {{"scene", body["scene"]}, {"questions", {question}}, {"answerer", "vlm"}};
+  EXPECT_EQ(ErrorOf(c.Post("/v1/ask", inline_scene.dump(), "application/json"), 400)["code"], "no_vlm");
+  const json oracle = {{"scene_id", body["scene_id"]}, {"questions", {question}}, {"answerer", "oracle"}};
+  EXPECT_THAT(ErrorOf(c.Post("/v1/ask", oracle.dump(), "application/json"), 400)["message"].get<std::string>(),
+              HasSubstr("expected geometric or vlm"));
+}
+
 TEST_F(Server, ConcurrentClientsGetTheirOwnAnswers) {
   ServerOptions options;
   options.threads = 8;

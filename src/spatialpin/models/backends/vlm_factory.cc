@@ -55,6 +55,8 @@ std::unique_ptr<Vlm> MakeVlm(const VlmOptions& options, const EnvLookup& env) {
     throw Error(fmt::format("--vlm-max-tokens {}: expected at least 1", *options.max_tokens));
   if (options.max_image_side < 0)
     throw Error(fmt::format("--vlm-max-image-side {}: expected 0 (keep) or a positive size", options.max_image_side));
+  if (options.reprompts < 0 || options.reprompts > 5)
+    throw Error(fmt::format("--vlm-reprompts {}: expected 0 to 5", options.reprompts));
   if (!options.record_dir.empty() && !options.replay_dir.empty())
     throw Error("--vlm-record and --vlm-replay: choose one");
   std::unique_ptr<Vlm> vlm;
