@@ -6,6 +6,7 @@
 #include <numbers>
 #include <optional>
 
+#include "spatialpin/mesh/turn_symmetry.h"
 #include "spatialpin/util/json_file.h"
 
 namespace spatialpin {
@@ -153,6 +154,54 @@ const ObjectChange* SceneChange::FindByIdA(int id_a) const {
   return nullptr;
 }
 
+namespace {
+
+// The object axis (column of the rotation) about which the placed mesh is a
+// solid of revolution, in both scenes; -1 when none (or a sphere: every one, 3).
+int SymmetryAxis(const SceneObject& a, const SceneObject& b) {
+  const Eigen::Matrix3d ra = a.world_from_object.RotationMatrix(), rb = b.world_from_object.RotationMatrix();
+  int found = -1, count = 0;
+  for (int k = 0; k < 3; ++k)
+    if (TurnInvisibleAbout(a.mesh_world, a.Center(), ra.col(k)) && TurnInvisibleAbout(b.mesh_world, b.Center(), rb.col(k))) {
+      found = k;
+      ++count;
+    }
+  return count == 3 ? 3 : count == 1 ? found : -1;
+}
+
+double Azimuth(const Eigen::Vector3d& v) { return std::atan2(v.y(), v.x()); }
+
+// A box fitted to a solid of revolution spins about its axis from one fit to
+// the next whatever the object did, so that spin is no measurement: a
+// sphere's turn, and that of a solid standing on its axis, cannot be seen
+// (yaw 0, not rotated); a leaning or lying one turns as its axis does.
+void ApplySymmetry(const SceneObject& a, const SceneObject& b, ObjectChange& c) {
+  const int axis = SymmetryAxis(a, b);
+  if (axis < 0) return;
+  constexpr double kUprightRad = 10 * std::numbers::pi / 180;
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d axis_a = c.axes_a.col(std::min(axis, 2)), axis_b = c.axes_b.col(std::min(axis, 2));
+  if (axis == 3 || std::abs(axis_a.dot(up)) > std::cos(kUprightRad) || std::abs(axis_b.dot(up)) > std::cos(kUprightRad)) {
+    c.turn_invisible = true;
+    c.yaw_rad = c.apparent_yaw_rad = 0;
+    return;
+  }
+  // The axis has no head or tail: of its two directions in B, the nearer one's azimuth change.
+  const auto turn = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const double sign : {1.0, -1.0}) {
+      const double d = std::remainder(Azimuth(sign * to) - Azimuth(from), 2 * std::numbers::pi);
+      if (std::abs(d) < std::abs(best)) best = d;
+    }
+    return best;
+  };
+  c.yaw_rad = turn(axis_a, axis_b);
+  c.apparent_yaw_rad = turn(axis_a, b.world_from_object.RotationMatrix().col(axis));
+  c.yaw_period_rad = std::numbers::pi;
+}
+
+}  // namespace
+
 SceneChange CompareScenes(const Scene& a, const Scene& b, const std::map<int, Eigen::Vector3d>& colors_a,
                           const std::map<int, Eigen::Vector3d>& colors_b, const CompareOptions& options) {
   SceneChange change;
@@ -205,6 +254,7 @@ SceneChange CompareScenes(const Scene& a, const Scene& b, const std::map<int, Ei
     c.tilt_b_rad = ob.tilt_rad;
     c.axes_a = r_a;
     c.axes_b = a_from_b.RotationMatrix() * r_b;
+    ApplySymmetry(oa, ob, c);
     c.moved = c.Distance() > options.moved_m;
     c.rotated = std::abs(c.yaw_rad) > options.rotated_rad;
     c.tilt_changed = std::abs(c.TiltChange()) > options.tilted_rad;
@@ -273,6 +323,7 @@ nlohmann::json SceneChangeToJson(const SceneChange& change) {
                        {"tilt_change_deg", o.TiltChange() * kRadToDeg},
                        {"moved", o.moved},
                        {"rotated", o.rotated},
+                       {"turn_invisible", o.turn_invisible},
                        {"tilt_changed", o.tilt_changed},
                        {"static", o.static_inlier}});
   }

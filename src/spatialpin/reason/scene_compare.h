@@ -58,6 +58,10 @@ struct ObjectChange {
   // B's with the camera change removed, for turns about the object's own
   // axes, leans and the angles between objects.
   Eigen::Matrix3d axes_a = Eigen::Matrix3d::Identity(), axes_b = Eigen::Matrix3d::Identity();
+  // Its outline about the vertical is a circle in both scenes (a sphere, an
+  // upright cylinder or cone): a turn about the vertical cannot be seen, so
+  // yaw is 0 and it does not count as rotated.
+  bool turn_invisible = false;
   bool moved = false, rotated = false, tilt_changed = false;
   bool static_inlier = false;     // one of the objects that aligned the two worlds
   double TiltChange() const { return tilt_b_rad - tilt_a_rad; }

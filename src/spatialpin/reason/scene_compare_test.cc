@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "spatialpin/mesh/primitives.h"
 #include "spatialpin/reason/compare_test_scenes.h"
 
 namespace spatialpin {
@@ -118,6 +119,38 @@ TEST(CompareScenes, YawOfBoxesIsKnownModuloTheirSymmetry) {
   EXPECT_NEAR(c.FindByIdA(0)->yaw_rad, Deg(-80), 1e-9);
   EXPECT_NEAR(c.FindByIdA(1)->yaw_rad, Deg(-30), 1e-9);
   EXPECT_NEAR(c.FindByIdA(1)->yaw_period_rad, Deg(90), 1e-12);
+}
+
+// A box object fitted to `mesh` (in its own frame) placed at rotation `r` and `center`.
+SceneObject Solid(int id, const std::string& name, const Eigen::Vector3d& center, const Eigen::Matrix3d& r,
+                  const Primitive& shape) {
+  SceneObject o = BoxObject(id, name, center, r, shape.extents);
+  o.mesh_world = shape.mesh;
+  o.mesh_world.Transform(Sim3(Rigid3(r, center)));
+  return o;
+}
+
+TEST(CompareScenes, ASolidOfRevolutionTurnsOnlyAsItsAxisDoes) {
+  Scene a = testing::EmptyScene(Deg(30), -0.5), b = testing::EmptyScene(Deg(30), -0.5);
+  const Eigen::Matrix3d lying = Eigen::AngleAxisd(Deg(90), Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d spin = Eigen::AngleAxisd(Deg(50), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  // A sphere and a standing cylinder spun by 40 degrees: no turn to see. A lying cylinder
+  // turned by 30 degrees about the vertical, and spun about its own axis.
+  a.objects = {Solid(0, "ball", {0, 1, -0.45}, Rz(0), MakeSphere(0.05)),
+               Solid(1, "can", {0.3, 1, -0.45}, Rz(0), MakeCylinder(0.04, 0.12)),
+               Solid(2, "log", {-0.3, 1, -0.46}, lying, MakeCylinder(0.04, 0.2))};
+  b.objects = {Solid(0, "ball", {0, 1, -0.45}, Rz(Deg(40)), MakeSphere(0.05)),
+               Solid(1, "can", {0.3, 1, -0.45}, Rz(Deg(40)), MakeCylinder(0.04, 0.12)),
+               Solid(2, "log", {-0.3, 1, -0.46}, Rz(Deg(30)) * lying * spin, MakeCylinder(0.04, 0.2))};
+  const SceneChange c = CompareScenes(a, b);
+  for (int id : {0, 1}) {
+    EXPECT_TRUE(c.FindByIdA(id)->turn_invisible) << id;
+    EXPECT_FALSE(c.FindByIdA(id)->rotated) << id;
+    EXPECT_EQ(c.FindByIdA(id)->yaw_rad, 0) << id;
+  }
+  EXPECT_FALSE(c.FindByIdA(2)->turn_invisible);
+  EXPECT_TRUE(c.FindByIdA(2)->rotated);
+  EXPECT_NEAR(c.FindByIdA(2)->yaw_rad, Deg(30), 1e-6);
 }
 
 TEST(CompareScenes, WithoutAStaticMajorityOnlyTheSupportPlanesAlign) {
