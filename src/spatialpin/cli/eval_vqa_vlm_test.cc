@@ -149,5 +149,27 @@ TEST_F(EvalVqaVlm, AnUnreadableAnswerIsAskedAgainWithTheComplaint) {
   EXPECT_EQ(Results(dir_ / "out")[0]["reply"], "5 cm");
 }
 
+TEST_F(EvalVqaVlm, CompareWithAVlmAsksItBesideTheGeometricAnswer) {
+  const fs::path pair = Pair() / "pair_0000";
+  std::vector<ScriptedReply> script;
+  for (int frame = 0; frame < 2; ++frame)
+    for (const ScriptedReply& s : ThreeObjectScene()) script.push_back(s);
+  script.push_back({200, CompletionBody("Reasoning: the camera is elsewhere.\nAnswer: yes")});
+  FakeOpenAiServer server(script);
+  const auto r = RunCli("compare " + Quote(pair / "a") + " " + Quote(pair / "b") +
+                            " -q 'Did the camera move?' --json --vlm" + Vlm(server),
+                        dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json answer = nlohmann::json::parse(r.out)["answers"][0];
+  EXPECT_EQ(answer["question"], "Did the camera move?");
+  EXPECT_EQ(answer["vlm"]["answer"], "yes");
+  EXPECT_EQ(answer["vlm"]["reasoning"], "the camera is elsewhere.");
+  EXPECT_TRUE(answer["answered"].get<bool>());  // the geometric answer stays beside it
+  const auto prompts = Prompts(server);
+  ASSERT_EQ(prompts.size(), 7u);
+  EXPECT_EQ(prompts[6].second, 2);
+  EXPECT_THAT(prompts[6].first, HasSubstr("Question about the change: Did the camera move?"));
+}
+
 }  // namespace
 }  // namespace spatialpin
