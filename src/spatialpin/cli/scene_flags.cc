@@ -23,20 +23,24 @@ void AddSceneFlags(CLI::App* cmd, SceneFlags* f, bool with_vlm) {
                   "Models config file (JSON: depth, intrinsics, segmenter, detector, inpainter, reconstructor; "
                   "flags override it)");
   cmd->add_option("--depth", f->depth,
-                  "Depth backend: sensor (depth.png) | onnx:MODEL.onnx|CARD.json | kserve:URL#MODEL");
+                  "Depth backend: sensor (depth.png) | onnx:MODEL.onnx|CARD.json | torchscript:MODEL.pt|CARD.json | "
+                  "kserve:URL#MODEL");
   cmd->add_option(
       "--intrinsics", f->intrinsics,
-      "Camera backend: given (camera.json) | fov:DEG | exif | onnx:MODEL.onnx|CARD.json | kserve:URL#MODEL");
+      "Camera backend: given (camera.json) | fov:DEG | exif | onnx:MODEL.onnx|CARD.json | "
+      "torchscript:MODEL.pt|CARD.json | kserve:URL#MODEL");
   cmd->add_option("--model-card", f->model_card, "JSON model card for the --depth / --intrinsics model");
   cmd->add_option("--segmenter", f->segmenter,
                   "Masks: files (masks/; rgbd when the frame has depth and boxes but no masks) | rgbd | box-depth | grabcut | onnx:MODEL.onnx|CARD.json | torchscript:MODEL.pt|CARD.json | kserve:URL#MODEL "
                   "(box-prompted), prompted by objects.json boxes");
   cmd->add_option("--detector", f->detector,
-                  "Text prompts: kserve:URL#MODEL detecting each object's description as the segmenter's box");
+                  "Text prompts: torchscript:CARD.json (OWL-ViT style, in-process) | kserve:URL#MODEL, detecting "
+                  "each object's description as the segmenter's box");
   cmd->add_flag("--one-step", f->one_step, "With a segmenter: skip the two-step occlusion-free segmentation");
   cmd->add_option(
       "--inpainter", f->inpainter,
-      "Inpainting for the two-step segmentation: telea | ns | onnx:MODEL.onnx|CARD.json | kserve:URL#MODEL");
+      "Inpainting for the two-step segmentation: telea | ns | onnx:MODEL.onnx|CARD.json | "
+      "torchscript:MODEL.pt|CARD.json | kserve:URL#MODEL");
   cmd->add_option("--reconstructor", f->reconstructor,
                   "Object meshes: auto (meshes/ when given, else depth-lift) | file | depth-lift | http:URL "
                   "(image-to-3D service)");
