@@ -17,8 +17,14 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr double kDistanceChangeM = 0.01;  // smaller changes of a pair's distance count as "unchanged"
 
 
-std::string Cm(double m) { return fmt::format("{:.1f} cm", m * 100); }
-std::string Deg(double rad) { return fmt::format("{:.1f} deg", rad * kRadToDeg); }
+// One decimal, and two significant digits below 1: a 0.22-degree change is not "0.2" (10 % off) or "0.0".
+std::string Figure(double v) {
+  const double a = std::abs(v);
+  const int decimals = a >= 1 || a == 0 ? 1 : std::min(4, 1 - static_cast<int>(std::floor(std::log10(a))));
+  return fmt::format("{:.{}f}", v, decimals);
+}
+std::string Cm(double m) { return Figure(m * 100) + " cm"; }
+std::string Deg(double rad) { return Figure(rad * kRadToDeg) + " deg"; }
 std::string VecCm(const Eigen::Vector3d& v) {
   return fmt::format("(x {:+.1f}, y {:+.1f}, z {:+.1f}) cm", v.x() * 100, v.y() * 100, v.z() * 100);
 }
