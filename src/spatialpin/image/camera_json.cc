@@ -19,17 +19,23 @@ using nlohmann::json;
 double Degrees(double rad) { return rad * 180.0 / std::numbers::pi; }
 double Radians(double deg) { return deg * std::numbers::pi / 180.0; }
 
+// Larger images than this are no camera we can hold in memory (and would wrap an int).
+constexpr long long kMaxImageSide = 1 << 16;
+
 int PositiveInt(const json& j, const char* key, const std::string& file) {
   if (!j.contains(key)) throw Error(fmt::format("{}: missing \"{}\"", file, key));
   const json& v = j.at(key);
-  if (!v.is_number_integer() || v.get<long long>() <= 0)
-    throw Error(fmt::format("{}: \"{}\" must be a positive integer, got {}", file, key, v.dump()));
+  if (!v.is_number_integer() || (v.is_number_unsigned() ? v.get<unsigned long long>() > kMaxImageSide
+                                                        : v.get<long long>() <= 0 || v.get<long long>() > kMaxImageSide))
+    throw Error(fmt::format("{}: \"{}\" must be an integer from 1 to {}, got {}", file, key, kMaxImageSide, v.dump()));
   return v.get<int>();
 }
 
-double PositiveNumber(const json& v, const char* key, const std::string& file) {
-  if (!v.is_number() || !(v.get<double>() > 0) || !std::isfinite(v.get<double>()))
-    throw Error(fmt::format("{}: \"{}\" must be a positive number, got {}", file, key, v.dump()));
+// A number in [min, max] (min > 0): a camera's values far outside the
+// physical range would make every object fail later with a less clear message.
+double PositiveNumber(const json& v, const char* key, const std::string& file, double min, double max) {
+  if (!v.is_number() || !(v.get<double>() >= min) || !(v.get<double>() <= max))
+    throw Error(fmt::format("{}: \"{}\" must be a number from {} to {}, got {}", file, key, min, max, v.dump()));
   return v.get<double>();
 }
 
@@ -65,8 +71,7 @@ CameraFile ReadCameraJson(const std::filesystem::path& path) {
   const bool has_k = j.contains("K"), has_fov = j.contains("fov_v_deg");
   if (!has_k && !has_fov) throw Error(fmt::format("{}: needs \"K\" or \"fov_v_deg\"", file));
   if (has_fov) {
-    const double fov_deg = PositiveNumber(j.at("fov_v_deg"), "fov_v_deg", file);
-    if (fov_deg >= 180) throw Error(fmt::format("{}: \"fov_v_deg\" {} must be below 180", file, fov_deg));
+    const double fov_deg = PositiveNumber(j.at("fov_v_deg"), "fov_v_deg", file, 0.1, 179.9);
     out.camera = PinholeCamera::FromVerticalFov(Radians(fov_deg), width, height);
   }
   if (has_k) {
@@ -81,7 +86,7 @@ CameraFile ReadCameraJson(const std::filesystem::path& path) {
     out.camera = from_k;
   }
   out.camera.Validate(file);
-  if (j.contains("depth_scale_m")) out.depth_scale_m = PositiveNumber(j.at("depth_scale_m"), "depth_scale_m", file);
+  if (j.contains("depth_scale_m")) out.depth_scale_m = PositiveNumber(j.at("depth_scale_m"), "depth_scale_m", file, 1e-9, 10);
   return out;
 }
 

@@ -79,7 +79,7 @@ TEST_F(CameraJsonTest, WriteThenReadIsTheSameCamera) {
 TEST_F(CameraJsonTest, ErrorsNameTheFileAndField) {
   ExpectError("{not json", "not valid JSON");
   ExpectError(R"({"fov_v_deg": 60, "height": 10})", "missing \"width\"");
-  ExpectError(R"({"fov_v_deg": 60, "width": -3, "height": 10})", "\"width\" must be a positive integer");
+  ExpectError(R"({"fov_v_deg": 60, "width": -3, "height": 10})", "\"width\" must be an integer from 1 to 65536");
   ExpectError(R"({"width": 10, "height": 10})", "needs \"K\" or \"fov_v_deg\"");
   ExpectError(R"({"K": [[1, 0, 0], [0, 1, 0]], "width": 10, "height": 10})", "3x3");
   ExpectError(R"({"K": [[100, 5, 5], [0, 100, 5], [0, 0, 1]], "width": 10, "height": 10})", "skew");
@@ -95,6 +95,17 @@ TEST_F(CameraJsonTest, ErrorsNameTheFileAndField) {
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr((dir_ / "missing.json").string()));
   }
+}
+
+// Hostile values (issue 16): each refused naming the field, none accepted to fail later.
+TEST_F(CameraJsonTest, OutOfRangeNumbersAreRefusedNamingTheField) {
+  ExpectError(R"({"K": [[1e999, 0, 5], [0, 100, 5], [0, 0, 1]], "width": 10, "height": 10})", "not valid JSON");
+  ExpectError(R"({"fov_v_deg": 60, "width": 9999999999, "height": 10})", "\"width\" must be an integer from 1 to 65536");
+  ExpectError(R"({"fov_v_deg": 60, "width": 2e9, "height": 10})", "\"width\" must be an integer");
+  ExpectError(R"({"fov_v_deg": 1e-300, "width": 10, "height": 10})", "\"fov_v_deg\" must be a number from 0.1 to 179.9");
+  ExpectError(R"({"fov_v_deg": 180, "width": 10, "height": 10})", "\"fov_v_deg\" must be a number");
+  ExpectError(R"({"fov_v_deg": 60, "width": 10, "height": 10, "depth_scale_m": 1e300})",
+              "\"depth_scale_m\" must be a number from 1e-09 to 10");
 }
 
 }  // namespace

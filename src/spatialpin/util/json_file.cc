@@ -16,7 +16,7 @@ nlohmann::json ReadJsonFile(const fs::path& path, const std::string& what) {
   const std::string text = ReadFileBytes(path);
   try {
     return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number like 1e999
     throw Error(fmt::format("{}: not valid JSON ({})", what.empty() ? path.string() : what, e.what()));
   }
 }
