@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <numbers>
 #include <set>
@@ -70,14 +71,15 @@ std::vector<Token> Tokenise(std::string_view reply) {
         }
         ++j;
       }
-      double value = std::stod(digits);
+      // strtod, not stod: 400 digits in a reply are a huge number (inf), not an internal error.
+      double value = std::strtod(digits.c_str(), nullptr);
       // A fraction "1/2".
       if (j + 1 < s.size() && s[j] == '/' && std::isdigit(static_cast<unsigned char>(s[j + 1]))) {
         size_t k = j + 1;
         std::string den;
         while (k < s.size() && std::isdigit(static_cast<unsigned char>(s[k]))) den += s[k++];
-        if (std::stod(den) > 0) {
-          value /= std::stod(den);
+        if (const double d = std::strtod(den.c_str(), nullptr); d > 0) {
+          value /= d;
           j = k;
         }
       }

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "spatialpin/util/bounded_text.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
@@ -75,7 +76,7 @@ std::optional<int> OrdinalNumber(const std::string& w) {
   if (w.size() < 3) return std::nullopt;
   const std::string digits = w.substr(0, w.size() - 2), suffix = w.substr(w.size() - 2);
   if (!IsDigits(digits) || (suffix != "st" && suffix != "nd" && suffix != "rd" && suffix != "th")) return std::nullopt;
-  return std::stoi(digits);
+  return ToInt(digits, "question: ordinal");
 }
 
 std::string SceneObjectList(const Scene& scene) {
@@ -112,7 +113,9 @@ std::vector<NamedObject> NamedObjects(const Scene& scene) {
 class MentionFinder {
  public:
   MentionFinder(const std::string& question, const Scene& scene)
-      : question_(question), scene_(scene), tokens_(Tokenize(question)) {}
+      : quoted_(Excerpt(question, 200)), scene_(scene), tokens_(Tokenize(CheckedQuestion(question))) {
+    if (tokens_.empty()) throw Error("question: is empty (no words)");
+  }
 
   std::vector<Mention> Find() {
     FindNumbered();
@@ -123,6 +126,13 @@ class MentionFinder {
   const Tokens& tokens() const { return tokens_; }
 
  private:
+  // Every loop below is at most quadratic in the words; the cap keeps that small.
+  static std::string_view CheckedQuestion(std::string_view question) {
+    if (const auto problem = TextBoundsProblem(question, kMaxQuestionBytes, kMaxQuestionBytes))
+      throw Error(fmt::format("question '{}': {}", Excerpt(question, 200), *problem));
+    return question;
+  }
+
   const std::string& W(size_t i) const {
     static const std::string none;
     return i < tokens_.size() ? tokens_[i].w : none;
@@ -130,7 +140,7 @@ class MentionFinder {
 
   void AddNumbered(int id, size_t begin, size_t end) {
     if (!scene_.Find(id))
-      throw Error(fmt::format("question '{}': object {} is not in the scene (objects: {})", question_, id,
+      throw Error(fmt::format("question '{}': object {} is not in the scene (objects: {})", quoted_, id,
                               SceneObjectList(scene_)));
     mentions_.push_back({id, begin, end});
   }
@@ -143,7 +153,7 @@ class MentionFinder {
         size_t j = i + 1;
         if (W(j) == "#" || W(j) == "no" || W(j) == "number") ++j;
         if (IsDigits(W(j))) {
-          AddNumbered(std::stoi(W(j)), i, j + 1);
+          AddNumbered(ToInt(W(j), "question: object number"), i, j + 1);
           i = j;
         }
         continue;
@@ -151,12 +161,12 @@ class MentionFinder {
       for (const char* prefix : {"object", "obj"}) {
         const std::string_view p(prefix);
         if (w.size() > p.size() && w.starts_with(p) && IsDigits(std::string_view(w).substr(p.size()))) {
-          AddNumbered(std::stoi(w.substr(p.size())), i, i + 1);
+          AddNumbered(ToInt(w.substr(p.size()), "question: object number"), i, i + 1);
           break;
         }
       }
       if (w == "#" && IsDigits(W(i + 1))) {
-        AddNumbered(std::stoi(W(i + 1)), i, i + 2);
+        AddNumbered(ToInt(W(i + 1), "question: object number"), i, i + 2);
         ++i;
         continue;
       }
@@ -209,8 +219,8 @@ class MentionFinder {
         for (const auto& c : candidates)
           which += fmt::format("{}object {} ({})", which.empty() ? "" : " or ", c.object->id,
                                scene_.Find(c.object->id)->name);
-        throw Error(fmt::format("question '{}': '{}' could be {}; name it in full or as 'object <id>'", question_,
-                                phrase, which));
+        throw Error(fmt::format("question '{}': '{}' could be {}; name it in full or as 'object <id>'", quoted_,
+                                Excerpt(phrase), which));
       }
       found.push_back({candidates[0].object->id, p - longest, p + 1});
     }
@@ -225,7 +235,7 @@ class MentionFinder {
     mentions_.insert(mentions_.end(), found.begin(), found.end());
   }
 
-  const std::string& question_;
+  const std::string quoted_;  // for messages
   const Scene& scene_;
   Tokens tokens_;
   std::vector<Mention> mentions_;
@@ -409,15 +419,19 @@ std::string UnmatchedPhrases(const Tokens& masked) {
       "top",    "bottom", "side",   "surface", "surfaces",  "edge",    "edges",  "space",    "relative",
       "camera's", "to",   "of",     "than",   "and",        "or",      "is",     "in",       "on",
       "vertically", "horizontally", "along", "from",        "with",    "s",      "first",  "second"};
+  constexpr int kMaxListed = 5;  // a message, not a listing of the question
   std::string out;
+  int listed = 0;
   for (size_t i = 0; i + 1 < masked.size(); ++i) {
     if (masked[i].w != "the" && masked[i].w != "a" && masked[i].w != "an") continue;
     std::string phrase;
-    for (size_t k = i + 1; k < masked.size() && masked[k].w != "@" && std::isalnum(masked[k].w[0]) &&
-                           !stop.contains(masked[k].w);
-         ++k)
+    size_t k = i + 1;
+    for (; k < masked.size() && masked[k].w != "@" && std::isalnum(masked[k].w[0]) && !stop.contains(masked[k].w); ++k)
       phrase += (phrase.empty() ? "" : " ") + masked[k].w;
-    if (!phrase.empty()) out += fmt::format("{}'{}'", out.empty() ? "" : ", ", phrase);
+    if (phrase.empty()) continue;
+    if (++listed > kMaxListed) return out + ", ...";
+    out += fmt::format("{}'{}'", out.empty() ? "" : ", ", Excerpt(phrase));
+    i = k - 1;  // "the the the ...": one phrase, not one per word
   }
   return out;
 }
@@ -546,7 +560,7 @@ ParsedQuestion ParseQuestion(const std::string& question, const Scene& scene) {
     if (k < needed && unmatched.empty())
       return NotTemplate(fmt::format("a {} question names {} objects; none found", q.family, needed));
     throw Error(fmt::format("question '{}': a {} question names {} object{}, found {}{}; objects in the scene: {}",
-                            question, q.family, needed, needed == 1 ? "" : "s", k,
+                            Excerpt(question, 200), q.family, needed, needed == 1 ? "" : "s", k,
                             unmatched.empty() ? "" : " (not recognised: " + unmatched + ")", SceneObjectList(scene)));
   }
   return q;

@@ -13,6 +13,7 @@
 
 #include "spatialpin/reason/answer_parse.h"
 #include "spatialpin/reason/reply_text.h"
+#include "spatialpin/util/bounded_text.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
@@ -113,12 +114,12 @@ std::optional<std::pair<int, std::string>> ObjectHeader(const std::string& line)
   if (std::regex_match(line, m, kHeader)) {
     std::string rest = m[3].str();
     if (m[2].str() == "(") rest = "(" + rest;
-    return std::make_pair(std::stoi(m[1].str()), Trim(rest, " \t:-"));
+    return std::make_pair(ToInt(m[1].str(), "object index"), Trim(rest, " \t:-"));
   }
   if (std::regex_match(line, m, kListed)) {
     const std::string rest = m[2].str();
     if (auto inner = ObjectHeader(rest)) return inner;
-    return std::make_pair(std::stoi(m[1].str()), rest);
+    return std::make_pair(ToInt(m[1].str(), "object index"), rest);
   }
   return std::nullopt;
 }
@@ -147,7 +148,7 @@ void ApplyHeaderRest(std::string rest, PendingObject& o) {
 std::optional<int> IndexIn(const std::string& text) {
   static const std::regex kDigits(R"(\d+)");
   std::smatch m;
-  if (std::regex_search(text, m, kDigits)) return std::stoi(m[0].str());
+  if (std::regex_search(text, m, kDigits)) return ToInt(m[0].str(), "object index");
   return std::nullopt;
 }
 
@@ -319,6 +320,7 @@ std::optional<ShotAngle> ConcludedAngle(const std::string& text, std::string& am
 std::vector<VlmObject> ParseObjectsReply(std::string_view reply) {
   constexpr std::string_view kStage = "objects";
   std::vector<PendingObject> pending = ParseJson(reply);
+  if (pending.empty()) reply::CheckBounds(kStage, reply);  // the line parsers below use regexes
   std::vector<std::string> raw_lines;
   for (std::size_t s = 0, e; s <= reply.size(); s = e + 1) {
     e = reply.find('\n', s);
@@ -349,6 +351,7 @@ std::vector<VlmObject> ParseObjectsReply(std::string_view reply) {
 
 CanonicalizeReply ParseCanonicalizeReply(std::string_view reply) {
   constexpr std::string_view kStage = "canonicalize";
+  reply::CheckBounds(kStage, reply);
   static const std::regex kLabels(
       R"(^((?:visual|spatial|conclusion|final answer|final conclusion|answer|(?:camera\s+)?shot angle)[a-z \-]*?)\s*(?:[:=\-]|–|—)\s*(.*)$)",
       kIcase);
@@ -378,6 +381,7 @@ CanonicalizeReply ParseCanonicalizeReply(std::string_view reply) {
 
 std::string ParseContextReply(std::string_view reply) {
   constexpr std::string_view kStage = "context";
+  reply::CheckBounds(kStage, reply);
   std::vector<std::string> lines = CleanLines(reply);
   static const std::regex kLabel(R"(^(?:spatial\s+)?(?:context|summary|scene summary|layout)\s*:\s*(.*)$)", kIcase);
   for (std::string& l : lines) {
@@ -392,6 +396,7 @@ std::string ParseContextReply(std::string_view reply) {
 
 VlmAnswer ParseAnswerReply(std::string_view reply) {
   constexpr std::string_view kStage = "answer";
+  reply::CheckBounds(kStage, reply);
   static const std::regex kLabels(R"(^((?:final\s+)?answer|reasoning|explanation|justification)\s*:\s*(.*)$)", kIcase);
   const std::vector<std::string> lines = CleanLines(reply);
   VlmAnswer out;

@@ -161,7 +161,7 @@ TEST(ParseObjectsReply, LongRepliesAreTruncatedInTheError) {
   const std::string reply = "nothing here " + std::string(5000, 'x');
   const std::string e = ErrorOf([&] { ParseObjectsReply(reply); });
   EXPECT_THAT(e, HasSubstr("nothing here"));
-  EXPECT_THAT(e, HasSubstr("more characters"));
+  EXPECT_THAT(e, HasSubstr("more bytes"));
   EXPECT_LT(e.size(), 1000u);
 }
 

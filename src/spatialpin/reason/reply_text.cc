@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "spatialpin/util/bounded_text.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin::reply {
@@ -21,9 +22,12 @@ void EraseAll(std::string& s, std::string_view what) {
 }  // namespace
 
 [[noreturn]] void Fail(std::string_view stage, const std::string& problem, std::string_view reply) {
-  std::string quoted(reply.substr(0, kMaxQuotedReply));
-  if (reply.size() > kMaxQuotedReply) quoted += fmt::format("... ({} more characters)", reply.size() - kMaxQuotedReply);
-  throw Error(fmt::format("VLM stage '{}': {}; reply: \"{}\"", stage, problem, quoted));
+  // Cut at a character boundary: the message may end up in JSON.
+  throw Error(fmt::format("VLM stage '{}': {}; reply: \"{}\"", stage, problem, Excerpt(reply, kMaxQuotedReply)));
+}
+
+void CheckBounds(std::string_view stage, std::string_view reply) {
+  if (const auto problem = TextBoundsProblem(reply, kMaxReplyBytes)) Fail(stage, "the reply " + *problem, reply);
 }
 
 std::string Trim(std::string_view s, std::string_view chars) {

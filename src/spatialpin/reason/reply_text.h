@@ -16,6 +16,10 @@ namespace spatialpin::reply {
 // Throws spatialpin::Error "VLM stage '<stage>': <problem>; reply: "<first 600 characters>"".
 [[noreturn]] void Fail(std::string_view stage, const std::string& problem, std::string_view reply);
 
+// Fails unless the reply is within the caps of util/bounded_text.h (the
+// parsers' regexes recurse per character: an unbounded line overflows the stack).
+void CheckBounds(std::string_view stage, std::string_view reply);
+
 std::string Trim(std::string_view s, std::string_view chars = " \t\r\n");
 std::string Lower(std::string s);
 

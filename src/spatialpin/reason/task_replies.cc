@@ -8,6 +8,7 @@
 
 #include "spatialpin/reason/reply_parsers.h"
 #include "spatialpin/reason/reply_text.h"
+#include "spatialpin/util/bounded_text.h"
 
 namespace spatialpin {
 
@@ -29,7 +30,7 @@ std::optional<int> ObjectIndex(const std::string& text, int manipulating) {
   static const std::regex kDigits(R"(-?\d+)");
   static const std::regex kSelf(R"(\b(none|itself|self|same|n/?a)\b)", kIcase);
   std::smatch m;
-  if (std::regex_search(text, m, kDigits)) return std::stoi(m.str());
+  if (std::regex_search(text, m, kDigits)) return ToInt(m.str(), "object index");
   if (std::regex_search(text, kSelf)) return manipulating;
   return std::nullopt;
 }
@@ -84,6 +85,7 @@ std::optional<TasksReply> ParseTasksJson(std::string_view reply, int manipulatin
 
 TasksReply ParseTasksReply(std::string_view reply, int manipulating) {
   if (auto json = ParseTasksJson(reply, manipulating); json && !json->tasks.empty()) return *json;
+  reply::CheckBounds(kTasksStage, reply);
   static const std::regex kLabels(
       R"(^(?:\d+\s*[.)]\s*)?(task\s*name|task\s*category|task|name|manipulating\s*obj\w*(?:\s*(?:idx|index|id))?|interacting\s*obj\w*(?:\s*(?:idx|index|id))?|description)\s*[:=]\s*(.*)$)",
       kIcase);
@@ -128,6 +130,7 @@ TasksReply ParseTasksReply(std::string_view reply, int manipulating) {
 GraspReply ParseGraspReply(std::string_view reply) {
   static const std::regex kLabels(R"(^(reasoning|grip|grasp\s*height|grasp|drop\s*height|drop|release\s*height)\s*[:=]\s*(.*)$)",
                                   kIcase);
+  reply::CheckBounds(kGraspStage, reply);
   const std::vector<std::string> lines = CleanLines(reply);
   GraspReply out;
   out.reasoning = LastLabelled(lines, kLabels, std::regex("^reasoning")).value_or("");
@@ -138,7 +141,7 @@ GraspReply ParseGraspReply(std::string_view reply) {
   std::smatch m;
   const auto grasp = LastLabelled(lines, kLabels, std::regex("^grasp"));
   if (!grasp || !std::regex_search(*grasp, m, kNumber)) Fail(kGraspStage, "the reply gives no grasp height", reply);
-  out.grasp_height_fraction = std::stod(m.str(1)) / (m[2].matched ? 100.0 : 1.0);
+  out.grasp_height_fraction = ToDouble(m.str(1), "grasp height") / (m[2].matched ? 100.0 : 1.0);
   if (out.grasp_height_fraction < 0.05 || out.grasp_height_fraction > 0.95)
     Fail(kGraspStage, fmt::format("grasp height {} is outside 0.05-0.95 of the object's height", out.grasp_height_fraction),
          reply);
@@ -148,7 +151,7 @@ GraspReply ParseGraspReply(std::string_view reply) {
   if (const std::vector<double> lengths = FindLengthsM(*drop); !lengths.empty()) {
     out.drop_height_m = lengths.front();
   } else if (std::regex_search(*drop, m, kNumber)) {
-    out.drop_height_m = std::stod(m.str(1)) / 100;
+    out.drop_height_m = ToDouble(m.str(1), "drop height") / 100;
   } else {
     Fail(kGraspStage, "the drop height has no number", reply);
   }
