@@ -1,5 +1,6 @@
 #include "spatialpin/scene/scene_folder.h"
 
+#include <algorithm>
 #include <set>
 
 #include <fmt/format.h>
@@ -57,11 +58,14 @@ void WriteSceneFolder(Scene& scene, const fs::path& dir) {
     WritePly(dir / o.mesh_path, o.mesh_world);
     written.insert(dir / o.mesh_path);
   }
-  // An earlier scene's meshes would sit beside this one's as if they were its own.
+  // An earlier scene's meshes would sit beside this one's as if they were its
+  // own. Only names we write (obj_<digits>.ply) are removed: anything else in
+  // meshes/ is the user's.
   for (const auto& e : fs::directory_iterator(dir / "meshes")) {
     const std::string name = e.path().filename().string();
-    if (e.is_regular_file() && name.starts_with("obj_") && name.ends_with(".ply") && !written.count(e.path()))
-      fs::remove(e.path());
+    const bool ours = name.size() > 8 && name.starts_with("obj_") && name.ends_with(".ply") &&
+                      std::all_of(name.begin() + 4, name.end() - 4, [](char c) { return c >= '0' && c <= '9'; });
+    if (ours && e.is_regular_file() && !written.count(e.path())) fs::remove(e.path());
   }
   if (!WriteSceneGlb(scene, dir / "scene.glb")) fs::remove(dir / "scene.glb");
   WriteSceneJson(scene, dir / "scene.json");
