@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "spatialpin/image/frame_limits.h"
 #include "spatialpin/util/file_bytes.h"
 #include "spatialpin/util/error.h"
 
@@ -165,6 +166,17 @@ std::map<int, cv::Mat> ReadIndexMasks(const std::filesystem::path& path, std::op
   CheckSize(raw, expected_size, path);
   cv::Mat index;
   raw.convertTo(index, CV_32S);
+  std::vector<bool> present(65536, false);
+  std::size_t ids = 0;
+  for (int r = 0; r < index.rows; ++r)
+    for (int c = 0; c < index.cols; ++c)
+      if (const int v = index.at<int>(r, c); v != 0 && !present[v]) {
+        present[v] = true;
+        ++ids;
+      }
+  if (ids > kMaxFrameObjects)
+    throw Error(fmt::format("{}: index mask holds {} object ids; at most {} objects per frame are supported",
+                            path.string(), ids, kMaxFrameObjects));
   std::map<int, cv::Mat> masks;
   for (int r = 0; r < index.rows; ++r) {
     const int* row = index.ptr<int>(r);

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "spatialpin/image/camera_json.h"
+#include "spatialpin/image/frame_limits.h"
 #include "spatialpin/util/file_bytes.h"
 #include "spatialpin/image/image_io.h"
 #include "spatialpin/util/json_file.h"
@@ -37,7 +38,7 @@ std::optional<int> ObjectFileId(const fs::path& file, const std::string& ext) {
   const std::string digits = name.substr(4, name.size() - 4 - ext.size());
   if (digits.size() > 9 || !std::all_of(digits.begin(), digits.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); }))
     return std::nullopt;
-  return std::stoi(digits);
+  return std::stoi(digits);  // at most 9 digits
 }
 
 // The one existing file among `names` in `dir`; nullopt when none; an error when several.
@@ -63,9 +64,14 @@ std::vector<fs::directory_entry> Files(const fs::path& dir) {
 }
 
 std::map<int, cv::Mat> ReadObjectMasks(const fs::path& dir, cv::Size size) {
-  std::map<int, cv::Mat> masks;
+  std::vector<std::pair<int, fs::path>> files;
   for (const auto& e : Files(dir))
-    if (const auto id = ObjectFileId(e.path(), ".png")) masks[*id] = ReadMask(e.path(), size);
+    if (const auto id = ObjectFileId(e.path(), ".png")) files.emplace_back(*id, e.path());
+  if (files.size() > kMaxFrameObjects)  // before reading: each is a full-size image
+    throw Error(fmt::format("{}: holds {} object masks; at most {} objects per frame are supported", dir.string(),
+                            files.size(), kMaxFrameObjects));
+  std::map<int, cv::Mat> masks;
+  for (const auto& [id, path] : files) masks[id] = ReadMask(path, size);
   return masks;
 }
 
@@ -74,6 +80,9 @@ std::vector<FrameObject> ReadObjects(const fs::path& path, cv::Size image_size) 
   const JsonAt root(doc, path.string());
   std::vector<FrameObject> objects;
   std::set<int> ids;
+  if (root.ArraySize() > kMaxFrameObjects)
+    root.Fail(fmt::format("lists {} objects; at most {} objects per frame are supported", root.ArraySize(),
+                          kMaxFrameObjects));
   for (size_t i = 0; i < root.ArraySize(); ++i) {
     const JsonAt o = root[i];
     FrameObject obj;
@@ -84,6 +93,10 @@ std::vector<FrameObject> ReadObjects(const fs::path& path, cv::Size image_size) 
     if (const auto d = o.Find("description")) obj.description = d->String();
     if (const auto b = o.Find("box")) {
       const Eigen::VectorXd v = b->Vector(4);
+      // Pixels: beyond this an int would wrap (4294967296 became width 0).
+      if (!(v.cwiseAbs().maxCoeff() <= 1e6))
+        b->Fail(fmt::format("must be [x, y, w, h] in pixels, each within +-1e6, got [{}, {}, {}, {}]", v[0], v[1], v[2],
+                            v[3]));
       const cv::Rect box(static_cast<int>(std::lround(v[0])), static_cast<int>(std::lround(v[1])),
                          static_cast<int>(std::lround(v[2])), static_cast<int>(std::lround(v[3])));
       if (box.width <= 0 || box.height <= 0) b->Fail("must be [x, y, w, h] with positive width and height");
