@@ -56,6 +56,18 @@ TriangleMesh CheckedInMetres(TriangleMesh mesh, const std::string& file, MeshUni
   if (mesh.faces.empty()) throw Error(fmt::format("{}: mesh holds no triangles", file));
   for (const auto& v : mesh.vertices)
     if (!v.allFinite()) throw Error(fmt::format("{}: mesh has non-finite vertex coordinates", file));
+  // A mesh of no extent or no area makes every later step divide by zero ("focal lengths fx=-nan").
+  const auto [lo, hi] = mesh.Bounds();
+  const Eigen::Vector3d span = hi - lo;
+  bool has_area = false;
+  for (size_t f = 0; f < mesh.faces.size() && !has_area; ++f) {
+    const auto& t = mesh.faces[f];
+    if (t.minCoeff() < 0 || t.maxCoeff() >= static_cast<int>(mesh.vertices.size())) continue;
+    has_area = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]).norm() > 0;
+  }
+  if (!has_area || !(span.maxCoeff() > 0))
+    throw Error(fmt::format("{}: mesh is degenerate: its {} triangles have no area (extent {} x {} x {})", file,
+                            mesh.faces.size(), span.x(), span.y(), span.z()));
   bool millimetres = units == MeshUnits::kMillimetres;
   if (units == MeshUnits::kAuto) {
     const auto [lo, hi] = mesh.Bounds();
@@ -80,6 +92,10 @@ void AppendLe(std::string& out, T value) {
 TriangleMesh ReadMesh(const std::filesystem::path& path, MeshUnits units) {
   const std::string file = path.string();
   if (!std::filesystem::is_regular_file(path)) throw Error(fmt::format("{}: mesh file does not exist", file));
+  // A 200 MB OBJ took over 120 s to read; object models are far smaller.
+  constexpr std::uintmax_t kMaxMeshFileBytes = 128u << 20;
+  if (const auto bytes = std::filesystem::file_size(path); bytes > kMaxMeshFileBytes)
+    throw Error(fmt::format("{}: mesh file is {} MB; at most {} MB is read", file, bytes >> 20, kMaxMeshFileBytes >> 20));
   std::string extension = path.extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
   return CheckedInMetres(extension == ".ply" ? ReadPly(path) : ReadWithAssimp(file), file, units);

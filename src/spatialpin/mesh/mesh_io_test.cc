@@ -181,6 +181,20 @@ TEST_F(MeshIoTest, PlyPointCloudAndNonFiniteCoordinatesAreErrors) {
   ExpectErrorNaming([&] { ReadMesh(big, MeshUnits::kMetres); }, big, "non-finite");
 }
 
+TEST_F(MeshIoTest, DegenerateAndHugeMeshFilesAreRefused) {
+  const fs::path point = WriteText("point.obj", "v 0.5 0.5 0.5\nv 0.5 0.5 0.5\nv 0.5 0.5 0.5\nf 1 2 3\n");
+  ExpectErrorNaming([&] { ReadMesh(point, MeshUnits::kMetres); }, point, "mesh is degenerate");
+  const std::string header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                             "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const fs::path line = WriteText("line.ply", header + "0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n");  // collinear: no area
+  ExpectErrorNaming([&] { ReadMesh(line, MeshUnits::kMetres); }, line, "its 1 triangles have no area");
+  // Sparse: 129 MB on disk in no time, past the cap before any byte is parsed.
+  const fs::path huge = dir_ / "huge.obj";
+  std::ofstream(huge).close();
+  fs::resize_file(huge, 129u << 20);
+  ExpectErrorNaming([&] { ReadMesh(huge, MeshUnits::kMetres); }, huge, "mesh file is 129 MB; at most 128 MB");
+}
+
 TEST_F(MeshIoTest, WritingAnEmptyOrBrokenMeshIsAnError) {
   ExpectErrorNaming([&] { WritePly(dir_ / "e.ply", TriangleMesh()); }, dir_ / "e.ply", "empty");
   TriangleMesh m = ColouredTetrahedron();
