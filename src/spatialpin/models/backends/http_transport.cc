@@ -13,14 +13,34 @@
 #include <fmt/format.h>
 
 #include "spatialpin/util/error.h"
+#include "spatialpin/util/redact.h"
 
 namespace spatialpin {
 namespace {
 
+struct BodySink {
+  std::string* body;
+  std::size_t max_bytes;
+  bool too_long = false;
+};
+
+// Stops the transfer (CURLE_WRITE_ERROR) once the body passes its cap, so a
+// hostile server cannot make us hold gigabytes.
 size_t AppendBody(char* data, size_t size, size_t n, void* out) {
-  static_cast<std::string*>(out)->append(data, size * n);
+  auto* sink = static_cast<BodySink*>(out);
+  if (sink->body->size() + size * n > sink->max_bytes) {
+    sink->too_long = true;
+    return 0;
+  }
+  sink->body->append(data, size * n);
   return size * n;
 }
+
+// A longer reply body is an error, not held in memory (a 1.5 GB body once took 7.8 GB).
+constexpr std::size_t kMaxBodyBytes = 64u << 20;
+
+// libcurl reads 0 ms as "no timeout": a positive timeout never rounds to it.
+long Milliseconds(double seconds) { return std::max(1L, static_cast<long>(std::ceil(seconds * 1000))); }
 
 // Captures Retry-After (delta-seconds form; HTTP dates are ignored).
 size_t ReadHeader(char* data, size_t size, size_t n, void* out) {
@@ -54,12 +74,7 @@ std::string RedactUrl(const std::string& url) {
   return u;
 }
 
-std::string RedactSecret(std::string text, const std::string& secret) {
-  if (secret.empty()) return text;
-  for (auto pos = text.find(secret); pos != std::string::npos; pos = text.find(secret, pos))
-    text.replace(pos, secret.size(), "[redacted]");
-  return text;
-}
+std::string RedactSecret(std::string text, const std::string& secret) { return RedactEncodedSecret(std::move(text), secret); }
 
 std::string BodyExcerpt(const std::string& body) {
   std::string s = body.substr(0, 200);
@@ -74,6 +89,10 @@ HttpResponse SendWithRetries(const HttpRequest& request, const HttpRetryOptions&
     return Error(RedactSecret(fmt::format("{}: {}", what, problem), request.secret));
   };
   if (options.max_attempts < 1) throw fail("max_attempts must be at least 1");
+  if (!(options.timeout_s > 0) || !(options.connect_timeout_s > 0)) throw fail("timeouts must be positive");
+  // Anything else (file://, ftp://, ...) would let a configured URL read local files into a message.
+  if (!request.url.starts_with("http://") && !request.url.starts_with("https://"))
+    throw fail(fmt::format("only http:// and https:// URLs are allowed, not '{}'", RedactUrl(request.url)));
   std::mt19937 rng(options.seed);
   std::uniform_real_distribution<double> jitter(0.5, 1.0);
   std::string last_problem;
@@ -87,10 +106,13 @@ HttpResponse SendWithRetries(const HttpRequest& request, const HttpRetryOptions&
     std::unique_ptr<curl_slist, decltype(&curl_slist_free_all)> header_guard(headers, &curl_slist_free_all);
     curl_easy_setopt(curl.get(), CURLOPT_URL, request.url.c_str());
     curl_easy_setopt(curl.get(), CURLOPT_NOSIGNAL, 1L);
-    curl_easy_setopt(curl.get(), CURLOPT_TIMEOUT_MS, long(options.timeout_s * 1000));
-    curl_easy_setopt(curl.get(), CURLOPT_CONNECTTIMEOUT_MS, long(options.connect_timeout_s * 1000));
+    curl_easy_setopt(curl.get(), CURLOPT_PROTOCOLS_STR, "http,https");
+    curl_easy_setopt(curl.get(), CURLOPT_REDIR_PROTOCOLS_STR, "http,https");
+    curl_easy_setopt(curl.get(), CURLOPT_TIMEOUT_MS, Milliseconds(options.timeout_s));
+    curl_easy_setopt(curl.get(), CURLOPT_CONNECTTIMEOUT_MS, Milliseconds(options.connect_timeout_s));
+    BodySink sink{&r.body, kMaxBodyBytes};
     curl_easy_setopt(curl.get(), CURLOPT_WRITEFUNCTION, AppendBody);
-    curl_easy_setopt(curl.get(), CURLOPT_WRITEDATA, &r.body);
+    curl_easy_setopt(curl.get(), CURLOPT_WRITEDATA, &sink);
     curl_easy_setopt(curl.get(), CURLOPT_HEADERFUNCTION, ReadHeader);
     curl_easy_setopt(curl.get(), CURLOPT_HEADERDATA, &retry_after);
     curl_easy_setopt(curl.get(), CURLOPT_HTTPHEADER, headers);
@@ -99,6 +121,7 @@ HttpResponse SendWithRetries(const HttpRequest& request, const HttpRetryOptions&
       curl_easy_setopt(curl.get(), CURLOPT_POSTFIELDSIZE, long(request.body.size()));
     }
     const CURLcode rc = curl_easy_perform(curl.get());
+    if (sink.too_long) throw fail(fmt::format("the reply body is over {} MB", kMaxBodyBytes >> 20));
     if (rc != CURLE_OK) {
       last_problem = rc == CURLE_OPERATION_TIMEDOUT ? fmt::format("timed out after {} s", options.timeout_s)
                                                     : fmt::format("connection failed ({})", curl_easy_strerror(rc));

@@ -33,7 +33,8 @@ HttpResponse SendWithRetries(const HttpRequest& request, const HttpRetryOptions&
 // `url` with any user:password@ and ?query removed, safe to print.
 std::string RedactUrl(const std::string& url);
 
-// `text` with every occurrence of `secret` replaced by "[redacted]".
+// `text` with every occurrence of `secret` replaced by "[redacted]", also
+// JSON-escaped, URL-encoded or in base64 (util/redact.h).
 std::string RedactSecret(std::string text, const std::string& secret);
 
 // The first 200 characters of a reply body on one line, for messages.

@@ -108,6 +108,9 @@ VlmReply ParseChatCompletion(const std::string& body, const std::string& what) {
 OpenAiVlm::OpenAiVlm(OpenAiVlmConfig config) : config_(std::move(config)) {
   while (!config_.base_url.empty() && config_.base_url.back() == '/') config_.base_url.pop_back();
   if (config_.base_url.empty()) throw Error("openai-compatible VLM: no base URL given");
+  if (!config_.base_url.starts_with("http://") && !config_.base_url.starts_with("https://"))
+    throw Error(fmt::format("openai-compatible VLM: base URL '{}' must start with http:// or https://",
+                            RedactUrl(config_.base_url)));
   if (config_.model.empty()) throw Error(Name() + ": no model given");
 }
 
@@ -129,6 +132,8 @@ VlmReply OpenAiVlm::Complete(const VlmRequest& request) const {
   // Redacted before parsing so that an excerpt in an error never holds the key.
   VlmReply reply = ParseChatCompletion(RedactSecret(response.body, config_.api_key), what);
   if (reply.model.empty()) reply.model = config_.model;
+  // JSON escapes are decoded by now: redact again so the text never holds the key.
+  reply.text = RedactSecret(reply.text, config_.api_key);
   return reply;
 }
 
