@@ -20,8 +20,8 @@ void AddVlmOptions(CLI::App* cmd, VlmOptions* options) {
          "Reply token limit for every request (default: each stage's own)")
       ->check(CLI::PositiveNumber)
       ->group(group);
-  cmd->add_option("--vlm-timeout", options->http.timeout_s, "Seconds per request attempt")
-      ->check(CLI::PositiveNumber)
+  cmd->add_option("--vlm-timeout", options->http.timeout_s, "Seconds per request attempt (at least 0.001)")
+      ->check(CLI::Range(0.001, 1e6))  // below 1 ms libcurl would read 0: no timeout at all
       ->capture_default_str()
       ->group(group);
   cmd->add_option("--vlm-max-image-side", options->max_image_side,
