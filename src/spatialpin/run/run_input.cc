@@ -24,6 +24,16 @@ std::string LowerExtension(const fs::path& p) {
 
 void CopyBytes(const fs::path& from, const fs::path& to) { WriteFileAtomic(to, ReadFileBytes(from)); }
 
+// Copies the frame's own parts (FrameFiles), not whatever else sits in the
+// folder: a symlinked folder beside them once pulled 99 MB of unrelated files
+// into 00_input. A part that is a link to a file is copied as its bytes.
+void CopyFrameFolder(const fs::path& from, const fs::path& to) {
+  for (const fs::path& rel : FrameFiles(from)) {
+    fs::create_directories((to / rel).parent_path());
+    CopyBytes(from / rel, to / rel);
+  }
+}
+
 }  // namespace
 
 std::vector<fs::path> RunInputFiles(const RunInput& input) {
@@ -50,7 +60,7 @@ void WriteRunInputFrame(const RunInput& input, const fs::path& frame_dir) {
   if (fs::is_directory(input.source)) {
     LoadFrame(input.source);
     fs::create_directories(frame_dir);
-    fs::copy(input.source, frame_dir, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    CopyFrameFolder(input.source, frame_dir);
     return;
   }
   const cv::Mat rgb = ReadRgb(input.source);

@@ -20,7 +20,8 @@ struct RunInput {
 std::vector<std::filesystem::path> RunInputFiles(const RunInput& input);
 
 // Validates the input and writes it as a frame folder at `frame_dir`: a frame
-// folder is loaded (every file checked) and copied; an image, depth and
+// folder is loaded (every file checked) and its parts (FrameFiles) copied,
+// nothing else in it; an image, depth and
 // camera are each read (a corrupt or mis-sized file fails naming it) and
 // copied byte for byte as rgb.png|rgb.jpg, depth.png|depth.tiff and
 // camera.json, so a JPEG keeps its EXIF focal length. Other image formats

@@ -49,6 +49,21 @@ TEST_F(RunInputTest, AFrameFolderIsCheckedAndCopied) {
               HasSubstr("--depth and --camera are for an image input"));
 }
 
+TEST_F(RunInputTest, OnlyTheFramesPartsAreCopiedAndSymlinkedFoldersAreNotFollowed) {
+  WriteRunInputFrame({dir_ / "photo.jpg", dir_ / "d.png", dir_ / "cam.json"}, dir_ / "frame");
+  fs::create_directories(dir_ / "elsewhere" / "deep");
+  WriteFileAtomic(dir_ / "elsewhere" / "deep" / "big.bin", std::string(100000, 'x'));
+  fs::create_directory_symlink(dir_ / "elsewhere", dir_ / "frame" / "linked");
+  fs::create_directory_symlink(dir_ / "elsewhere", dir_ / "frame" / "meshes");
+  WriteFileAtomic(dir_ / "frame" / "notes.txt", "not a frame part");
+  WriteRunInputFrame({dir_ / "frame", {}, {}}, dir_ / "copy");
+  EXPECT_FALSE(fs::exists(dir_ / "copy" / "linked"));
+  EXPECT_FALSE(fs::exists(dir_ / "copy" / "meshes"));
+  EXPECT_FALSE(fs::exists(dir_ / "copy" / "notes.txt"));
+  EXPECT_EQ(ReadFileBytes(dir_ / "copy" / "rgb.jpg"), ReadFileBytes(dir_ / "photo.jpg"));
+  EXPECT_EQ(LoadFrame(dir_ / "copy").rgb.cols, 64);
+}
+
 TEST_F(RunInputTest, CorruptOrMismatchedFilesFailNamingThem) {
   WriteFileAtomic(dir_ / "broken.png", "\x89PNG\r\n\x1a\n garbage");
   ExpectErrorNaming([&] { WriteRunInputFrame({dir_ / "broken.png", {}, {}}, dir_ / "f1"); }, dir_ / "broken.png", "");

@@ -61,6 +61,15 @@ std::vector<StageOutcome> RunJob(const ScenePipeline& pipeline, const PipelineOp
   if (fs::exists(out) && Inside(input.source, out))
     throw Error(fmt::format("{}: the input is inside the output folder {}; choose another -o", input.source.string(),
                             o.out.string()));
+  // Copying a frame folder into itself never ends (it once filled the input with a 9.5 MB tree).
+  if (fs::is_directory(input.source) && Inside(out, input.source))
+    throw Error(fmt::format("{}: the output folder is inside the input frame folder {}; choose an -o outside it",
+                            o.out.string(), input.source.string()));
+  // report.html is rewritten by every run: one that no run of ours wrote is the user's, --force or not.
+  if (fs::exists(out / "report.html") && !fs::exists(out / "run.json"))
+    throw Error(fmt::format("{}: exists and no earlier run wrote it (no run.json beside it); move it away or "
+                            "choose another -o",
+                            (out / "report.html").string()));
   PrepareOutputDir(out, "run.json", o.force, fs::is_directory(input.source) ? input.source : fs::path());
 
   const fs::path frame_dir = StageDir(out, kInput, "input") / "frame";

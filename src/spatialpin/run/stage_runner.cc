@@ -44,6 +44,44 @@ std::string WhyRun(const fs::path& out, const std::optional<nlohmann::json>& old
   return "";
 }
 
+// Written into a stage folder before the stage runs: the folder is ours even
+// when the stage was killed before its manifest.
+constexpr const char* kStageMarker = ".spatialpin-stage";
+
+// Empties a stage folder for a re-run, removing only what is provably ours
+// (never a user's file that happens to sit in OUT/01_scene/): the outputs its
+// manifest lists, or everything when only our marker is there (a stage that
+// failed or was killed). Anything else left refuses the run.
+void ClearStageDir(const fs::path& dir, const fs::path& out, const std::optional<nlohmann::json>& old) {
+  if (!fs::exists(dir)) return;
+  if (!fs::is_directory(dir)) throw Error(fmt::format("{}: exists and is not a folder", dir.string()));
+  if (!old && fs::exists(dir / kStageMarker)) {
+    fs::remove_all(dir);
+    return;
+  }
+  if (old)
+    for (const auto& o : old->value("outputs", nlohmann::json::array())) {
+      if (!o.is_string()) continue;
+      const fs::path file = (out / o.get<std::string>()).lexically_normal();
+      const fs::path rel = file.lexically_relative(dir.lexically_normal());
+      if (rel.empty() || *rel.begin() == ".." || fs::is_directory(fs::symlink_status(file))) continue;  // not in this stage
+      fs::remove(file);
+    }
+  fs::remove(dir / "manifest.json");
+  fs::remove(dir / kStageMarker);
+  std::vector<fs::path> folders;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_directory() && !e.is_symlink()) folders.push_back(e.path());
+  std::sort(folders.begin(), folders.end(), [](const fs::path& a, const fs::path& b) { return a.native().size() > b.native().size(); });
+  for (const fs::path& f : folders)
+    if (fs::is_empty(f)) fs::remove(f);
+  if (fs::is_empty(dir)) return;
+  const fs::path left = fs::recursive_directory_iterator(dir)->path();
+  throw Error(fmt::format("{}: no manifest of an earlier run lists it, so it is not ours to remove; move it away or "
+                          "choose another -o",
+                          left.string()));
+}
+
 }  // namespace
 
 fs::path StageDir(const fs::path& out, int number, const std::string& name) {
@@ -118,14 +156,20 @@ std::vector<StageOutcome> RunStages(const fs::path& out, const std::vector<Stage
     std::optional<double> estimate;
     if (old && old->contains("elapsed_s") && (*old)["elapsed_s"].is_number()) estimate = (*old)["elapsed_s"].get<double>();
     if (options.progress) options.progress->StageStarted(int(i) + 1, count, stage.name, estimate);
-    fs::remove_all(dir);
+    ClearStageDir(dir, out, old);
     fs::create_directories(dir);
+    WriteFileAtomic(dir / kStageMarker, "");
     const std::string started = UtcNow();
     const auto t0 = std::chrono::steady_clock::now();
     nlohmann::json produced = nlohmann::json::array();
     try {
       for (const std::string& o : stage.run(StageContext{dir, options.progress}))
-        produced.push_back((dir.filename() / o).lexically_normal().generic_string());
+        if (o != kStageMarker) produced.push_back((dir.filename() / o).lexically_normal().generic_string());
+      // Every file the stage left in its folder is listed too, so that a re-run may remove it (and only it).
+      for (const std::string& o : FilesUnder(dir)) {
+        const std::string rel = (dir.filename() / o).generic_string();
+        if (o != kStageMarker && std::find(produced.begin(), produced.end(), rel) == produced.end()) produced.push_back(rel);
+      }
     } catch (const Error& e) {
       if (options.progress) options.progress->StageFinished("failed");
       throw Error(fmt::format("stage {}: {}", stage.name, e.what()));

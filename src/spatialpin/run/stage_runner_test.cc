@@ -95,6 +95,38 @@ TEST_F(StageRunner, ReRunsAStageWhoseOutputIsGoneOrWhoseManifestIsMissing) {
   EXPECT_EQ(runs_["count"], 2);  // copy wrote the same bytes
 }
 
+TEST_F(StageRunner, ARerunRemovesOnlyWhatTheManifestListsAndRefusesToTouchTheRest) {
+  Run(Stages());
+  // A user's file in a stage folder (issue 16: once deleted by the re-run without a word).
+  WriteFileAtomic(dir_ / "out" / "02_count" / "chapter1.tex", "mine");
+  const std::string e = spatialpin::testing::ErrorOf([&] { Run(Stages("!")); });
+  EXPECT_THAT(e, HasSubstr((dir_ / "out" / "02_count" / "chapter1.tex").string()));
+  EXPECT_THAT(e, HasSubstr("not ours to remove"));
+  EXPECT_EQ(ReadFileBytes(dir_ / "out" / "02_count" / "chapter1.tex"), "mine");
+  EXPECT_EQ(ReadFileBytes(dir_ / "out" / "summary.txt"), "beside the stages");  // outside the stage folder: kept
+  fs::remove(dir_ / "out" / "02_count" / "chapter1.tex");
+  Run(Stages("!"));
+  EXPECT_EQ(ReadFileBytes(dir_ / "out" / "02_count" / "n.txt"), "6");
+}
+
+TEST_F(StageRunner, AFolderThatIsNotOursIsRefusedButAKilledStagesFolderIsCleared) {
+  fs::create_directories(dir_ / "out" / "01_copy");
+  WriteFileAtomic(dir_ / "out" / "01_copy" / "notes.txt", "mine");
+  EXPECT_THAT(spatialpin::testing::ErrorOf([&] { Run(Stages()); }), HasSubstr("not ours to remove"));
+  EXPECT_EQ(ReadFileBytes(dir_ / "out" / "01_copy" / "notes.txt"), "mine");
+  fs::remove(dir_ / "out" / "01_copy" / "notes.txt");
+  // A stage that failed leaves its marker but no manifest: its partial outputs are ours.
+  auto stages = Stages();
+  stages[1].run = [](const StageContext& ctx) -> std::vector<std::string> {
+    WriteFileAtomic(ctx.dir / "partial.txt", "half");
+    throw Error("killed");
+  };
+  EXPECT_THAT(spatialpin::testing::ErrorOf([&] { Run(stages); }), HasSubstr("killed"));
+  Run(Stages());
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "02_count" / "partial.txt"));
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "02_count" / "n.txt"));
+}
+
 TEST_F(StageRunner, FromRerunsThatStageAndEveryLaterOne) {
   Run(Stages());
   Run(Stages(), "count");

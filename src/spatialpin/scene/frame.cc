@@ -212,6 +212,25 @@ Frame LoadFrame(const fs::path& dir) {
   return frame;
 }
 
+std::vector<fs::path> FrameFiles(const fs::path& dir) {
+  std::vector<fs::path> files;
+  if (const fs::path rgb = FindFrameImage(dir); !rgb.empty()) files.push_back(rgb.filename());
+  if (const auto depth = FindOne(dir, {"depth.png", "depth.tiff", "depth.tif"})) files.push_back(depth->filename());
+  for (const char* name : {"camera.json", "objects.json"})
+    if (fs::is_regular_file(dir / name)) files.push_back(name);
+  for (const auto& [sub, extensions] : {std::pair<const char*, std::vector<std::string>>{"masks", {".png"}},
+                                        {"masks_amodal", {".png"}},
+                                        {"meshes", {std::begin(kMeshExtensions), std::end(kMeshExtensions)}}})
+    for (const auto& e : Files(dir / sub)) {
+      const bool part = std::any_of(extensions.begin(), extensions.end(),
+                                    [&](const std::string& ext) { return ObjectFileId(e.path(), ext).has_value(); }) ||
+                        (std::string(sub) == "masks" && e.path().filename() == "index.png");
+      if (part) files.push_back(fs::path(sub) / e.path().filename());
+    }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 void WriteFrame(const Frame& frame, const fs::path& dir, double depth_scale_m) {
   if (frame.rgb.empty() || frame.rgb.type() != CV_8UC3)
     throw Error(fmt::format("{}: frame to write needs an 8-bit BGR rgb image", (dir / "rgb.png").string()));

@@ -55,6 +55,12 @@ Frame LoadFrame(const std::filesystem::path& dir);
 // reads); empty when it holds none. Throws when it holds two.
 std::filesystem::path FindFrameImage(const std::filesystem::path& dir);
 
+// The files of a frame folder that LoadFrame reads, relative to `dir`, sorted:
+// the image, depth, camera.json, objects.json and masks/, masks_amodal/ and
+// meshes/ files named by the layout above. Nothing else in the folder (a
+// copy of the frame needs these and only these).
+std::vector<std::filesystem::path> FrameFiles(const std::filesystem::path& dir);
+
 // Writes a frame folder: rgb.png (last, so a folder cut short by a killed run
 // has no image and fails to load rather than loading half), depth.png
 // (16-bit, units of depth_scale_m), camera.json (K, fov_v_deg, width, height,
