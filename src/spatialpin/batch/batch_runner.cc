@@ -11,6 +11,7 @@
 #include "spatialpin/reason/geometric_answerer.h"
 #include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
+#include "spatialpin/util/file_lock.h"
 
 namespace spatialpin::batch {
 namespace {
@@ -18,6 +19,20 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kResultFile = "result.json";
+constexpr const char* kInputsFile = "inputs.json";
+
+nlohmann::json FrameInputs(const BatchItem& item, const BatchOptions& options) {
+  return {{"questions", item.questions}, {"parameters", options.parameters}};
+}
+
+// Whether the finished frame in `done` was made from these questions and parameters.
+bool SameInputs(const fs::path& done, const nlohmann::json& inputs) {
+  try {
+    return fs::exists(done / kInputsFile) && ReadJsonFile(done / kInputsFile) == inputs;
+  } catch (const Error&) {
+    return false;
+  }
+}
 
 // Reconstructs, answers and writes one frame into `dir` (a fresh folder).
 void BuildFrame(const BatchItem& item, const fs::path& dir, const BatchOptions& options, FrameResult& r) {
@@ -38,7 +53,8 @@ void BuildFrame(const BatchItem& item, const fs::path& dir, const BatchOptions& 
     } catch (const Error& e) {
       record = {{"question", q}, {"error", e.what()}};
     }
-    answers += record.dump() + "\n";
+    // Bad UTF-8 in a message is replaced: the frame's finished reconstruction must not be thrown away for it.
+    answers += record.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   }
   r.questions = static_cast<int>(item.questions.size());
   WriteFileAtomic(dir / "answers.jsonl", answers);
@@ -49,6 +65,9 @@ FrameResult ProcessFrame(const BatchItem& item, const fs::path& out_dir, const B
   FrameResult r;
   r.name = item.name;
   r.frame = item.frame.string();
+  const nlohmann::json inputs = FrameInputs(item, options);
+  // Made with other questions or flags: redone (the folder is ours, result.json says so).
+  if (fs::exists(done / kResultFile) && !SameInputs(done, inputs)) fs::remove_all(done);
   if (fs::exists(done / kResultFile)) {
     try {
       r = FrameResultFromJson(ReadJsonFile(done / kResultFile), (done / kResultFile).string());
@@ -70,6 +89,7 @@ FrameResult ProcessFrame(const BatchItem& item, const fs::path& out_dir, const B
     BuildFrame(item, partial, options, r);
     r.ok = true;
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    WriteJsonFileAtomic(partial / kInputsFile, inputs);
     WriteJsonFileAtomic(partial / kResultFile, FrameResultToJson(r));
     fs::rename(partial, done);
   } catch (const std::exception& e) {  // spatialpin::Error, and OpenCV's or the filesystem's on a corrupt input
@@ -127,6 +147,7 @@ BatchReport RunBatch(const std::vector<BatchItem>& items, const fs::path& out_di
   if (options.jobs < 1) throw Error(fmt::format("--jobs {}: must be at least 1", options.jobs));
   if (!options.pipeline) throw Error("batch: no scene pipeline given");
   fs::create_directories(out_dir);
+  const FileLock lock(out_dir / ("." + options.summary_name + ".lock"), "spatialpin batch writing " + options.summary_name);
   BatchReport report;
   report.frames.resize(items.size());
   std::atomic<size_t> next{0};

@@ -36,6 +36,10 @@ struct BatchOptions {
   // ablations and the VLM stages), from `jobs` threads at once. Required.
   const ScenePipeline* pipeline = nullptr;
   std::string summary_name = "summary.jsonl";
+  // Everything besides the frame and its questions that changes a frame's
+  // outputs (the scene flags): a finished frame made with other questions or
+  // parameters is redone, never resumed with its old answers.
+  nlohmann::json parameters = nlohmann::json::object();
   // Called once per frame as it finishes or is skipped, one call at a time.
   std::function<void(const FrameResult&, int done, int total)> on_frame;
 };
@@ -55,8 +59,11 @@ struct BatchReport {
 // folder holding result.json is skipped as finished. A frame that fails
 // (unreadable image, no depth, ...) is recorded with its reason and the
 // others go on. Writes `out_dir/<summary_name>` (one FrameResultToJson line
-// per item, atomically) at the end. Throws spatialpin::Error for jobs < 1 or
-// no pipeline.
+// per item, atomically) at the end. Each frame records its questions and
+// options.parameters in inputs.json; a finished frame whose record differs
+// (or has none) is rebuilt. `out_dir/.<summary_name>.lock` is held for the
+// run: a second run on the same folder and shard is refused. Throws
+// spatialpin::Error for jobs < 1, no pipeline, or the lock held.
 BatchReport RunBatch(const std::vector<BatchItem>& items, const std::filesystem::path& out_dir,
                      const BatchOptions& options);
 

@@ -11,6 +11,7 @@
 #include "spatialpin/reason/geometric_answerer.h"
 #include "spatialpin/scene/scene_json.h"
 #include "spatialpin/util/expect_error_test.h"
+#include "spatialpin/util/file_lock.h"
 #include "spatialpin/util/temp_dir_test.h"
 
 namespace spatialpin::batch {
@@ -130,6 +131,39 @@ TEST_F(BatchRunner, ARerunSkipsFinishedFramesAndRedoesTheRest) {
   const BatchReport third = RunBatch(items, out, testing::FastOptions());
   EXPECT_FALSE(third.frames[2].ok);
   EXPECT_THAT(third.frames[2].reason, HasSubstr("holds no result.json"));
+}
+
+TEST_F(BatchRunner, ResumingWithOtherQuestionsOrParametersRedoesTheFrame) {
+  auto items = Items();
+  const fs::path out = dir_ / "out";
+  RunBatch(items, out, testing::FastOptions());
+  const std::string first_answers = ReadFileBytes(out / items[0].name / "answers.jsonl");
+  items[0].questions = {"How far apart are object 0 and object 1?"};
+  const BatchReport again = RunBatch(items, out, testing::FastOptions());
+  EXPECT_FALSE(again.frames[0].resumed);  // other questions: redone, not the old answers kept
+  EXPECT_TRUE(again.frames[0].ok);
+  EXPECT_EQ(again.frames[0].questions, 1);
+  EXPECT_NE(ReadFileBytes(out / items[0].name / "answers.jsonl"), first_answers);
+  EXPECT_TRUE(again.frames[1].resumed);
+  BatchOptions other = testing::FastOptions();
+  other.parameters = {{"depth_lift", true}};
+  EXPECT_EQ(RunBatch(items, out, other).Resumed(), 0);  // other flags: every frame redone
+  EXPECT_EQ(RunBatch(items, out, other).Resumed(), 3);
+}
+
+TEST_F(BatchRunner, ASecondRunOnTheSameFolderIsRefused) {
+  const auto items = Items();
+  const fs::path out = dir_ / "out";
+  fs::create_directories(out);
+  const FileLock held(out / ".summary.jsonl.lock", "the first run");
+  const std::string e = spatialpin::testing::ErrorOf([&] { RunBatch(items, out, testing::FastOptions()); });
+  EXPECT_THAT(e, HasSubstr("another run is writing this folder"));
+  EXPECT_THAT(e, HasSubstr("the first run"));
+  EXPECT_FALSE(fs::exists(out / "summary.jsonl"));
+  // Another shard (its own summary) may share the folder.
+  BatchOptions shard = testing::FastOptions();
+  shard.summary_name = "summary.shard-1-of-2.jsonl";
+  EXPECT_EQ(RunBatch(items, out, shard).Failed(), 0);
 }
 
 TEST_F(BatchRunner, ConcurrentJobsWriteTheSameOutputs) {

@@ -20,7 +20,9 @@
 #include "spatialpin/batch/batch_runner.h"
 #include "spatialpin/util/token_bucket.h"
 #include "spatialpin/util/error.h"
+#include "spatialpin/util/file_bytes.h"
 #include "spatialpin/util/parallel.h"
+#include "spatialpin/util/sha256.h"
 
 namespace spatialpin::cli {
 namespace {
@@ -64,6 +66,7 @@ void RegisterBatchCommand(CLI::App& app) {
       ->required();
   cmd->add_option("-o,--out", a->out, "Output folder: OUT/<frame>/ per frame, OUT/summary.jsonl")->required();
   cmd->add_option("-q,--question", a->questions, "A question asked of every frame; repeat for several")
+      ->check(Utf8Text())
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_option("-j,--jobs", a->jobs, "Frames reconstructed at once")
@@ -82,7 +85,8 @@ void RegisterBatchCommand(CLI::App& app) {
     if (a->vlm_rps > 0 && !a->scene.vlm) throw Error("--vlm-rps limits the VLM's requests: give it with --vlm");
     const auto items = batch::SelectShard(batch::ReadBatchManifest(a->manifest, a->questions), shard);
     if (cmd->count("--threads") == 0) a->scene.opt.templates.threads = std::max(1, DefaultThreads() / a->jobs);
-    ScenePipeline pipeline(ToPipelineOptions(a->scene, *cmd));  // bad backend names fail before anything is written
+    const PipelineOptions pipeline_options = ToPipelineOptions(a->scene, *cmd);
+    ScenePipeline pipeline(pipeline_options);  // bad backend names fail before anything is written
     std::unique_ptr<TokenBucket> bucket;
     if (a->vlm_rps > 0) {
       bucket = std::make_unique<TokenBucket>(a->vlm_rps);
@@ -92,6 +96,9 @@ void RegisterBatchCommand(CLI::App& app) {
     batch::BatchOptions options;
     options.jobs = a->jobs;
     options.pipeline = &pipeline;
+    options.parameters = SceneParameters(pipeline_options, pipeline);
+    if (!pipeline_options.config.empty())
+      options.parameters["config_sha256"] = Sha256Hex(ReadFileBytes(fs::absolute(pipeline_options.config)));
     if (shard.count > 1) options.summary_name = fmt::format("summary.shard-{}-of-{}.jsonl", shard.index, shard.count);
     options.on_frame = [](const batch::FrameResult& r, int done, int total) {
       std::fprintf(stderr, "[%d/%d] %s %s\n", done, total, r.name.c_str(), Describe(r).c_str());

@@ -230,6 +230,19 @@ nlohmann::json ScenePipeline::Describe() const {
           {"seed", opt_.seed}};
 }
 
+nlohmann::json SceneParameters(const PipelineOptions& o, const ScenePipeline& pipeline) {
+  const auto& t = o.reconstruct.templates;
+  return {{"backends", pipeline.Describe()},
+          {"shot_angle", o.shot_angle ? ToString(*o.shot_angle) : ""},
+          {"depth_lift", o.depth_lift},
+          {"one_step", !o.two_step},
+          {"icosphere_level", t.icosphere_level},
+          {"template_weights", {t.weights.alpha, t.weights.beta, t.weights.gamma}},
+          {"model_card", o.model_card},
+          {"vlm_model", o.vlm ? o.vlm->model : ""},
+          {"vlm_replay", o.vlm ? o.vlm->replay_dir : ""}};
+}
+
 void WriteContextFiles(const Scene& scene, const cv::Mat& rgb, const fs::path& dir) {
   WriteFileAtomic(dir / "context.txt", SpatialContextText(scene));
   if (!rgb.empty()) WriteRgb(dir / "axes.png", DrawObjectAxes(rgb, scene));

@@ -97,6 +97,11 @@ class ScenePipeline {
   VlmPipelineOptions vlm_pipeline_options_;
 };
 
+// What changes a scene besides the frame and the config file: the backends
+// (Describe) and the scene options. run's scene-stage manifest and batch's
+// per-frame inputs.json compare it to decide whether earlier outputs hold.
+nlohmann::json SceneParameters(const PipelineOptions& options, const ScenePipeline& pipeline);
+
 // The context stage's files: context.txt (the spatial-context text the VLM
 // reads) and axes.png (the image with each object's axes; none without one).
 void WriteContextFiles(const Scene& scene, const cv::Mat& rgb, const std::filesystem::path& dir);

@@ -29,20 +29,6 @@ std::string BackendText(const nlohmann::json& describe) {
   return s;
 }
 
-// What else changes the scene besides the backends and the frame.
-nlohmann::json SceneParameters(const PipelineOptions& o, const ScenePipeline& pipeline) {
-  const auto& t = o.reconstruct.templates;
-  return {{"backends", pipeline.Describe()},
-          {"shot_angle", o.shot_angle ? ToString(*o.shot_angle) : ""},
-          {"depth_lift", o.depth_lift},
-          {"one_step", !o.two_step},
-          {"icosphere_level", t.icosphere_level},
-          {"template_weights", {t.weights.alpha, t.weights.beta, t.weights.gamma}},
-          {"model_card", o.model_card},
-          {"vlm_model", o.vlm ? o.vlm->model : ""},
-          {"vlm_replay", o.vlm ? o.vlm->replay_dir : ""}};
-}
-
 bool Inside(const fs::path& path, const fs::path& folder) {
   const fs::path rel = fs::weakly_canonical(path).lexically_relative(fs::weakly_canonical(folder));
   return !rel.empty() && *rel.begin() != "..";
