@@ -6,7 +6,9 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -42,7 +44,7 @@ void RegisterServeCommand(CLI::App& app) {
     int port = 8080;
     double max_request_mb = 32;
     size_t max_scenes = 64;
-    int threads = 8, read_timeout_s = 20, write_timeout_s = 20;
+    int threads = 8, read_timeout_s = 20, write_timeout_s = 20, shutdown_timeout_s = 30;
     bool quiet = false;
     SceneFlags scene;
   };
@@ -72,6 +74,10 @@ void RegisterServeCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--read-timeout", a->read_timeout_s, "Seconds a socket read may take")->capture_default_str();
   cmd->add_option("--write-timeout", a->write_timeout_s, "Seconds a socket write may take")->capture_default_str();
+  cmd->add_option("--shutdown-timeout", a->shutdown_timeout_s,
+                  "Seconds requests in flight may take after SIGINT/SIGTERM before the process exits anyway")
+      ->check(CLI::Range(0, 3600))
+      ->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "No access log on stderr");
   cmd->callback([a, cmd] {
     const ScenePipeline pipeline(ToPipelineOptions(a->scene, *cmd));  // bad backend names fail before the port opens
@@ -93,18 +99,35 @@ void RegisterServeCommand(CLI::App& app) {
     sigaction(SIGTERM, &action, nullptr);
     serve::SpatialServer server(std::move(options));
     const int port = server.Bind(a->host, a->port);
+    if (a->host != "127.0.0.1" && a->host != "localhost" && a->host != "::1")
+      std::fprintf(stderr,
+                   "spatialpin serve: warning: listening on %s, not loopback: the server has no authentication, "
+                   "anyone who can reach this port can upload frames and read every stored scene\n",
+                   a->host.c_str());
     std::atomic<int> received{0};
+    std::atomic<bool> listen_returned{false};
     std::thread waiter([&] {
       char byte = 0;
       while (read(stop_pipe[0], &byte, 1) < 0 && errno == EINTR) {
       }
       received = stop_signal;
       server.Stop();
+      // Shutdown deadline: a request that does not finish cannot keep the process alive.
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(a->shutdown_timeout_s);
+      while (!listen_returned && std::chrono::steady_clock::now() < until)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (!listen_returned) {
+        std::fprintf(stderr, "spatialpin serve: requests still running %d s after the stop signal; exiting\n",
+                     a->shutdown_timeout_s);
+        std::fflush(stderr);
+        std::_Exit(1);
+      }
     });
     std::printf("spatialpin serve: listening on http://%s:%d (%d threads, requests up to %.0f MB, %zu scenes kept)\n",
                 a->host.c_str(), port, a->threads, a->max_request_mb, a->max_scenes);
     std::fflush(stdout);
     server.Listen();
+    listen_returned = true;
     if (!received) OnStopSignal(0);  // Listen ended by itself: release the waiter
     waiter.join();
     std::printf("spatialpin serve: stopped (%s)\n", received == SIGINT ? "SIGINT" : "SIGTERM");

@@ -4,7 +4,10 @@
 #include <httplib.h>  // last: after OpenCV and Eigen
 
 #include <atomic>
+#include <algorithm>
 #include <chrono>
+#include <functional>
+#include <semaphore>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -29,7 +32,8 @@ using nlohmann::json;
 
 void Reply(httplib::Response& res, int status, const json& body) {
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  // Replacing bad UTF-8 (a message quoting a file's bytes) instead of throwing: a reply, never a bare 500.
+  res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
 }
 
 // A handler's JSON result or its one error body.
@@ -97,10 +101,28 @@ bool HasMesh(const SceneObject& o) { return o.ok && !o.mesh_world.vertices.empty
 
 constexpr const char* kIdPattern = "([0-9a-f]{32})";
 
+// Connections beyond the request workers: a slow or idle client (slow loris)
+// holds a pool thread while httplib reads its request, so /healthz and other
+// clients get these spare threads while the workers compute.
+constexpr int kSpareConnectionThreads = 32;
+
 }  // namespace
 
 struct SpatialServer::Impl {
-  explicit Impl(ServerOptions o) : options(std::move(o)), store(options.max_scenes) {}
+  explicit Impl(ServerOptions o)
+      : options(std::move(o)), store(options.max_scenes), workers(std::max(1, options.threads)) {}
+
+  // Reconstruction, answering and planning: at most options.threads at once.
+  httplib::Server::Handler Limited(std::function<json(const httplib::Request&)> handler) {
+    return Guard([this, handler](const httplib::Request& r) {
+      workers.acquire();
+      struct Permit {
+        std::counting_semaphore<>& s;
+        ~Permit() { s.release(); }
+      } permit{workers};
+      return handler(r);
+    });
+  }
 
   json Health() const {
     return {
@@ -229,14 +251,14 @@ struct SpatialServer::Impl {
 
   void Routes() {
     http.Get("/healthz", Guard([this](const httplib::Request&) { return Health(); }));
-    http.Post("/v1/scene", Guard([this](const httplib::Request& r) { return PostScene(r); }));
+    http.Post("/v1/scene", Limited([this](const httplib::Request& r) { return PostScene(r); }));
     http.Get(fmt::format("/v1/scene/{}", kIdPattern),
              Guard([this](const httplib::Request& r) { return SceneBody(r.matches[1], *FindScene(r.matches[1])); }));
     const auto glb = [this](const httplib::Request& req, httplib::Response& res) { SendGlb(req, res); };
     http.Get(fmt::format("/v1/scene/{}/scene\\.glb", kIdPattern), glb);
     http.Get(fmt::format("/v1/scene/{}/mesh/(\\d{{1,9}})\\.glb", kIdPattern), glb);
-    http.Post("/v1/ask", Guard([this](const httplib::Request& r) { return Ask(r); }));
-    http.Post("/v1/plan", Guard([this](const httplib::Request& r) { return Plan(r); }));
+    http.Post("/v1/ask", Limited([this](const httplib::Request& r) { return Ask(r); }));
+    http.Post("/v1/plan", Limited([this](const httplib::Request& r) { return Plan(r); }));
     const auto wrong_method = [](const char* allowed) {
       return [allowed](const httplib::Request& req, httplib::Response& res) {
         res.set_header("Allow", allowed);
@@ -257,6 +279,13 @@ struct SpatialServer::Impl {
     }
     http.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
       if (!res.body.empty()) return;
+      // TRACE, OPTIONS, DELETE /v1/scene/ID, ...: no route takes them, whatever the path.
+      if (!req.method.empty() && req.method != "GET" && req.method != "POST" && req.method != "HEAD" &&
+          (res.status == 400 || res.status == 404)) {
+        res.set_header("Allow", "GET, POST");
+        Reply(res, 405, ErrorBody("method_not_allowed", fmt::format("{} is not served: use GET or POST", req.method)));
+        return;
+      }
       const auto [code, message] = DefaultError(req, res.status, options.max_request_bytes);
       Reply(res, res.status, ErrorBody(code, message));
     });
@@ -268,6 +297,7 @@ struct SpatialServer::Impl {
 
   ServerOptions options;
   SceneStore store;
+  std::counting_semaphore<> workers;
   httplib::Server http;
   std::atomic<bool> stop_requested{false}, listen_started{false}, listen_done{false};
 };
@@ -280,7 +310,7 @@ SpatialServer::SpatialServer(ServerOptions options) : impl_(std::make_unique<Imp
   impl_->http.set_read_timeout(o.read_timeout_s, 0);
   impl_->http.set_write_timeout(o.write_timeout_s, 0);
   const int threads = o.threads;
-  impl_->http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  impl_->http.new_task_queue = [threads] { return new httplib::ThreadPool(threads + kSpareConnectionThreads); };
   impl_->Routes();
 }
 

@@ -2,6 +2,11 @@
 
 #include "spatialpin/serve/spatial_server.h"
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -112,6 +117,31 @@ TEST_F(Server, HealthzSaysOk) {
   const json j = json::parse(r->body);
   EXPECT_EQ(j["status"], "ok");
   EXPECT_EQ(j["scenes"], 0);
+}
+
+TEST_F(Server, SlowClientsDoNotKeepHealthzFromAnswering) {
+  ServerOptions o;
+  o.threads = 2;
+  Start(o);
+  // Ten slow-loris connections: a request line and one header, then nothing (issue 16: /healthz once waited 60 s).
+  std::vector<int> slow;
+  for (int i = 0; i < 10; ++i) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(port_));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    const std::string partial = "POST /v1/ask HTTP/1.1\r\nHost: x\r\n";
+    ASSERT_EQ(::send(fd, partial.data(), partial.size(), 0), static_cast<ssize_t>(partial.size()));
+    slow.push_back(fd);
+  }
+  auto c = Client();
+  c.set_read_timeout(5, 0);  // far beyond a free server's reply, far below the 20 s read timeout
+  const auto r = c.Get("/healthz");
+  ASSERT_TRUE(r) << httplib::to_string(r.error());
+  EXPECT_EQ(r->status, 200);
+  for (const int fd : slow) ::close(fd);
 }
 
 TEST_F(Server, SceneThenAskThenPlanMatchTheLibrary) {
@@ -290,6 +320,8 @@ TEST_F(Server, EveryBadRequestGetsOneJsonError) {
   };
   EXPECT_EQ(ErrorOf(post_json("/v1/ask", "{\"scene_id\": "), 400)["code"], "malformed_json");
   EXPECT_EQ(ErrorOf(post_json("/v1/ask", "[1, 2]"), 400)["code"], "malformed_json");
+  // Not UTF-8 (issue 16: a bare 500, the error quoting the bad byte could not be written as JSON).
+  EXPECT_EQ(ErrorOf(post_json("/v1/ask", "{\"questions\": [\"How far\xff?\"]}"), 400)["code"], "malformed_json");
   EXPECT_EQ(ErrorOf(post_json("/v1/ask", "{\"questions\": [\"q\"]}"), 400)["code"], "bad_request");
   EXPECT_THAT(ErrorOf(post_json("/v1/ask", "{\"scene_id\": \"x\", \"questions\": []}"), 400)["message"].dump(),
               HasSubstr("at least one question"));
@@ -344,6 +376,17 @@ TEST_F(Server, EveryBadRequestGetsOneJsonError) {
   EXPECT_EQ(get_ask->get_header_value("Allow"), "POST");
   EXPECT_EQ(ErrorOf(post_json("/healthz", "{}"), 405)["code"], "method_not_allowed");
   EXPECT_EQ(ErrorOf(c.Get("/v2/everything"), 404)["code"], "not_found");
+  // Methods no route serves (issue 16: once 400 or 404).
+  EXPECT_EQ(ErrorOf(c.Delete("/v1/scene/0123456789abcdef"), 405)["code"], "method_not_allowed");
+  EXPECT_EQ(ErrorOf(c.Options("/v1/ask"), 405)["code"], "method_not_allowed");
+  EXPECT_EQ(ErrorOf(c.send([] {
+                      httplib::Request r;
+                      r.method = "TRACE";
+                      r.path = "/healthz";
+                      return r;
+                    }()),
+                    405)["code"],
+            "method_not_allowed");
 
   // And it is still serving.
   const auto health = c.Get("/healthz");
