@@ -10,6 +10,7 @@
 #include "spatialpin/cli/scene_flags.h"
 #include "spatialpin/cli/commands.h"
 #include "spatialpin/pipeline/scene_pipeline.h"
+#include "spatialpin/cli/utf8_option.h"
 #include "spatialpin/reason/answer_parse.h"
 #include "spatialpin/reason/geometric_answerer.h"
 
@@ -51,6 +52,7 @@ void RegisterAskCommand(CLI::App& app) {
       ->required();
   cmd->add_option("-q,--question", a->questions, "A question; repeat for several")
       ->required()
+      ->check(Utf8Text())
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_option("--answerer", a->answerer,

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "spatialpin/cli/scene_flags.h"
+#include "spatialpin/cli/utf8_option.h"
 #include "spatialpin/cli/commands.h"
 #include "spatialpin/util/output_dir.h"
 #include "spatialpin/pipeline/scene_pipeline.h"
@@ -68,6 +69,7 @@ void RegisterBatchCommand(CLI::App& app) {
   cmd->add_option("-q,--question", a->questions, "A question asked of every frame; repeat for several")
       ->check(Utf8Text())
       ->expected(1)
+      ->check(Utf8Text())
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_option("-j,--jobs", a->jobs, "Frames reconstructed at once")
       ->capture_default_str()

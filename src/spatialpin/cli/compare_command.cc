@@ -13,6 +13,7 @@
 #include "spatialpin/cli/commands.h"
 #include "spatialpin/util/output_dir.h"
 #include "spatialpin/pipeline/scene_pipeline.h"
+#include "spatialpin/cli/utf8_option.h"
 #include "spatialpin/geometry/world_frame.h"
 #include "spatialpin/util/file_bytes.h"
 #include "spatialpin/reason/change_answers.h"
@@ -61,7 +62,8 @@ void RegisterCompareCommand(CLI::App& app) {
                  "the camera moved, and answer questions about the change (IrSD)");
   cmd->add_option("a", args->a, "Before: a frame folder (reconstructed first) or a `spatialpin scene` output")->required();
   cmd->add_option("b", args->b, "After: a frame folder or a `spatialpin scene` output")->required();
-  cmd->add_option("-q,--question", args->questions, "A question about the change (repeatable)");
+  cmd->add_option("-q,--question", args->questions, "A question about the change (repeatable)")
+      ->check(Utf8Text());
   cmd->add_option("-o,--out", args->out, "Output folder: change.json, answers.jsonl, a/ and b/ for reconstructed frames");
   AddSceneFlags(cmd, &args->flags, /*with_vlm=*/false);  // for frame folders, as `spatialpin scene`
   cmd->add_flag("--no-color", args->no_color, "Associate objects without their mean colours");

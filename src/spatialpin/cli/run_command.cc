@@ -9,6 +9,7 @@
 
 #include "spatialpin/cli/commands.h"
 #include "spatialpin/cli/scene_flags.h"
+#include "spatialpin/cli/utf8_option.h"
 #include "spatialpin/pipeline/scene_pipeline.h"
 #include "spatialpin/run/run_job.h"
 
@@ -34,6 +35,7 @@ void RegisterRunCommand(CLI::App& app) {
   cmd->add_option("--camera", a->camera, "With an image: its camera.json (K or fov_v_deg, width, height)");
   cmd->add_option("-q,--question", a->questions, "A spatial question; repeat for several")
       ->expected(1)
+      ->check(Utf8Text())
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_option("--plan", a->plan, "A motion plan (text as a model writes it, or .json) to turn into a trajectory");
   cmd->add_option("--object", a->object, "With --plan: the manipulating object id (default: the plan's)");
