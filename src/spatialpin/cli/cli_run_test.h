@@ -26,12 +26,13 @@ struct CliResult {
 inline std::string Quote(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
 // Runs `spatialpin <args>` through the shell; its stdout and stderr are
-// captured in files in `scratch`.
-inline CliResult RunCli(const std::string& args, const std::filesystem::path& scratch) {
+// captured in files in `scratch`. `launcher` goes before the binary (limits:
+// "ulimit -v N && timeout 60 ").
+inline CliResult RunCli(const std::string& args, const std::filesystem::path& scratch, const std::string& launcher = "") {
   static int counter = 0;
   const auto out = scratch / ("cli_" + std::to_string(counter) + ".out");
   const auto err = scratch / ("cli_" + std::to_string(counter++) + ".err");
-  const std::string cmd = Quote(SPATIALPIN_CLI) + " " + args + " >" + Quote(out) + " 2>" + Quote(err);
+  const std::string cmd = launcher + Quote(SPATIALPIN_CLI) + " " + args + " >" + Quote(out) + " 2>" + Quote(err);
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
