@@ -11,6 +11,19 @@ endif()
 
 option(SPATIALPIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SPATIALPIN_BUILD_PYTHON "Build the Python module (python/; its archives then built position-independent)" OFF)
+# Sanitized builds instrument every target, so they are set before any is made.
+option(SPATIALPIN_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SPATIALPIN_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies the sanitizers)" OFF)
+if(SPATIALPIN_SANITIZE OR SPATIALPIN_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SPATIALPIN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SPATIALPIN_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for the fuzzer in every library
+endif()
 
 include(cmake/Dependencies.cmake)
 
@@ -135,4 +148,10 @@ if(SPATIALPIN_BUILD_TESTS)
         PROPERTIES TIMEOUT 600)
     endif()
   endforeach()
+endif()
+
+# One fuzz target per parser of untrusted text; in every test build their
+# committed corpora are replayed as tests (fuzz/CMakeLists.txt).
+if(SPATIALPIN_BUILD_TESTS OR SPATIALPIN_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 DEMO_DIR ?= demo_out
 
-.PHONY: all deps configure build cli python demo test bench clean
+.PHONY: all deps configure build cli python demo test bench sanitize fuzz clean
 
 all: build
 
@@ -35,5 +35,22 @@ test: build
 bench: cli
 	@$(BUILD_DIR)/spatialpin bench
 
+# The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer.
+SANITIZE_DIR ?= build-sanitize
+sanitize: deps
+	@cmake -S . -B $(SANITIZE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPATIALPIN_SANITIZE=ON >/dev/null
+	@cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	@cd $(SANITIZE_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# Each libFuzzer target for FUZZ_SECONDS (default 60) from fuzz/corpus/ (clang-14).
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 60
+fuzz:
+	@SPATIALPIN_FUZZ=1 bash scripts/install_deps.sh
+	@cmake -S . -B $(FUZZ_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
+	  -DSPATIALPIN_FUZZ=ON -DSPATIALPIN_BUILD_TESTS=OFF >/dev/null
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target $$(cd fuzz && ls *_fuzz.cc | sed 's/\.cc$$//')
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) bash scripts/run_fuzz.sh $(FUZZ_DIR)
+
 clean:
-	@rm -rf $(BUILD_DIR) $(DEMO_DIR)
+	@rm -rf $(BUILD_DIR) $(DEMO_DIR) $(SANITIZE_DIR) $(FUZZ_DIR)

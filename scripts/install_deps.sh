@@ -19,6 +19,10 @@ packages=(
 if [ "${SPATIALPIN_BROWSER_TESTS:-}" = "1" ]; then
   packages+=(chromium)
 fi
+# `make fuzz` builds with clang and libFuzzer.
+if [ "${SPATIALPIN_FUZZ:-}" = "1" ]; then
+  packages+=(clang-14 libfuzzer-14-dev libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
