@@ -9,6 +9,7 @@
 
 #include "spatialpin/util/file_bytes.h"
 #include "spatialpin/util/json_file.h"
+#include "spatialpin/util/bounded_text.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
@@ -77,7 +78,7 @@ std::vector<int> TakeObjectIds(std::string& s) {
   std::string rest;
   auto begin = s.cbegin();
   for (std::smatch m; std::regex_search(begin, s.cend(), m, id); begin = m.suffix().first) {
-    ids.push_back(std::stoi(m.str(1)));
+    ids.push_back(ToInt(m.str(1), "object id"));
     rest.append(m.prefix().first, m.prefix().second);
     rest += " ";
   }
@@ -113,7 +114,7 @@ bool TakeCallArguments(std::string& s, ManipulationKind kind, std::vector<int>& 
   for (; i < parts.size() && static_cast<int>(ids.size()) < IdCount(kind); ++i) {
     std::smatch n;
     if (!std::regex_match(parts[i], n, integer)) break;
-    ids.push_back(std::stoi(n.str(1)));
+    ids.push_back(ToInt(n.str(1), "object id"));
   }
   for (; i < parts.size(); ++i) rest += parts[i] + " , ";
   s = rest;
@@ -124,7 +125,7 @@ std::vector<double> Numbers(const std::string& s) {
   static const std::regex number(R"([-+]?(?:\d+\.?\d*|\.\d+))");
   std::vector<double> out;
   for (auto it = std::sregex_iterator(s.begin(), s.end(), number); it != std::sregex_iterator(); ++it)
-    out.push_back(std::stod(it->str()));
+    out.push_back(ToDouble(it->str(), "number"));
   return out;
 }
 
@@ -132,7 +133,7 @@ std::optional<Eigen::Vector3d> Triple(const std::string& s) {
   static const std::regex triple(
       R"([\[(]\s*([-+]?[\d.]+)\s*(?:cm)?\s*,\s*([-+]?[\d.]+)\s*(?:cm)?\s*,\s*([-+]?[\d.]+)\s*(?:cm)?\s*[\])])");
   std::smatch m;
-  if (std::regex_search(s, m, triple)) return Eigen::Vector3d(std::stod(m.str(1)), std::stod(m.str(2)), std::stod(m.str(3)));
+  if (std::regex_search(s, m, triple)) return Eigen::Vector3d(ToDouble(m.str(1), "vector"), ToDouble(m.str(2), "vector"), ToDouble(m.str(3), "vector"));
   const std::vector<double> n = Numbers(s);  // the call form may list them bare
   if (n.size() >= 3) return Eigen::Vector3d(n[0], n[1], n[2]);
   return std::nullopt;
@@ -208,7 +209,7 @@ std::optional<int> HeaderId(const std::string& s, const char* word) {
   std::smatch m;
   if (!std::regex_search(s, m, header)) return std::nullopt;
   const std::string v = m.str(1);
-  return std::isdigit(static_cast<unsigned char>(v.back())) ? std::stoi(v) : -1;
+  return std::isdigit(static_cast<unsigned char>(v.back())) ? ToInt(v, "object id") : -1;
 }
 
 std::string Trim(const std::string& s) {
@@ -242,47 +243,53 @@ std::string ToString(RelativeAxis axis) {
 
 MotionPlan ParseMotionPlanText(const std::string& text, const std::string& what) {
   MotionPlan plan;
+  if (const auto problem = TextBoundsProblem(text, kMaxPlanBytes)) throw Error(fmt::format("{}: the plan {}", what, *problem));
   std::istringstream in(text);
   int line_no = 0;
   for (std::string raw; std::getline(in, raw);) {
     ++line_no;
-    const std::string s = Normalize(raw);
     const std::string where = fmt::format("{} line {}", what, line_no);
-    static const std::regex task_name(R"(^\s*task\s*name\s*[:=]\s*)");
-    std::smatch m;
-    if (std::regex_search(s, m, task_name)) {
-      const std::string cleaned = Replace(Replace(raw, "*", ""), "`", "");
-      const auto colon = cleaned.find_first_of(":=");
-      plan.task_name = colon == std::string::npos ? "" : Trim(cleaned.substr(colon + 1));
-      continue;
+    try {
+      const std::string s = Normalize(raw);
+      static const std::regex task_name(R"(^\s*task\s*name\s*[:=]\s*)");
+      std::smatch m;
+      if (std::regex_search(s, m, task_name)) {
+        const std::string cleaned = Replace(Replace(raw, "*", ""), "`", "");
+        const auto colon = cleaned.find_first_of(":=");
+        plan.task_name = colon == std::string::npos ? "" : Trim(cleaned.substr(colon + 1));
+        continue;
+      }
+      if (auto id = HeaderId(s, "manipulat")) {
+        plan.manipulating_object = *id;
+        continue;
+      }
+      if (auto id = HeaderId(s, "interact")) {
+        plan.interacting_object = *id;
+        continue;
+      }
+      size_t end = 0;
+      std::optional<ManipulationKind> kind = KeywordKind(s, end);
+      std::string rest;
+      if (kind) {
+        rest = s.substr(end);
+        // "rotate_self: Rotate ..." : skip the separator.
+        rest = std::regex_replace(rest, std::regex(R"(^\s*[:\-]+)"), "", std::regex_constants::format_first_only);
+      } else if ((kind = WordingKind(s))) {
+        // Without a keyword, a line is a step only when it names an object by number.
+        std::string probe = s;
+        if (TakeObjectIds(probe).empty()) continue;
+        rest = s;
+      } else {
+        continue;  // prose
+      }
+      PlanStep step = ParseStep(*kind, rest, where);
+      step.line = line_no;
+      step.index = static_cast<int>(plan.steps.size());
+      plan.steps.push_back(step);
+    } catch (const Error& e) {
+      if (std::string_view(e.what()).starts_with(where)) throw;
+      throw Error(fmt::format("{}: {}", where, e.what()));  // a number out of range, found below ParseStep
     }
-    if (auto id = HeaderId(s, "manipulat")) {
-      plan.manipulating_object = *id;
-      continue;
-    }
-    if (auto id = HeaderId(s, "interact")) {
-      plan.interacting_object = *id;
-      continue;
-    }
-    size_t end = 0;
-    std::optional<ManipulationKind> kind = KeywordKind(s, end);
-    std::string rest;
-    if (kind) {
-      rest = s.substr(end);
-      // "rotate_self: Rotate ..." : skip the separator.
-      rest = std::regex_replace(rest, std::regex(R"(^\s*[:\-]+)"), "", std::regex_constants::format_first_only);
-    } else if ((kind = WordingKind(s))) {
-      // Without a keyword, a line is a step only when it names an object by number.
-      std::string probe = s;
-      if (TakeObjectIds(probe).empty()) continue;
-      rest = s;
-    } else {
-      continue;  // prose
-    }
-    PlanStep step = ParseStep(*kind, rest, where);
-    step.line = line_no;
-    step.index = static_cast<int>(plan.steps.size());
-    plan.steps.push_back(step);
   }
   return plan;
 }

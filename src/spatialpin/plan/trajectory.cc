@@ -109,6 +109,10 @@ std::optional<Eigen::Vector3d> SmallestFreeOffset(const CollisionWorld& world, c
   return std::nullopt;
 }
 
+// A goal farther than this outside the scene is refused (a plan in mm read
+// as cm, or 1,000 km away: the fine collision check once spun forever).
+constexpr double kGoalMarginM = 2.0;
+
 Trajectory PlanTrajectory(const Scene& scene, int object_id, const std::vector<SemanticWaypoint>& waypoints,
                           const TrajectoryOptions& options) {
   const auto t_start = std::chrono::steady_clock::now();
@@ -132,7 +136,16 @@ Trajectory PlanTrajectory(const Scene& scene, int object_id, const std::vector<S
   Box3 bounds(scene.scene_min_m, scene.scene_max_m);
   if (scene.scene_min_m == scene.scene_max_m) bounds = Box3(moving->Center(), moving->Center());
   for (const auto& c : clusters) bounds.extend(c.box);
-  for (const auto& w : waypoints) bounds.extend(w.world_from_object.translation);
+  bounds.extend(moving->Center());
+  const Box3 allowed(bounds.min().array() - kGoalMarginM, bounds.max().array() + kGoalMarginM);
+  for (const auto& w : waypoints) {
+    const Eigen::Vector3d& p = w.world_from_object.translation;
+    if (!p.allFinite() || !allowed.contains(p))
+      throw Error(fmt::format("plan: step {} ({}): the goal ({:.3g}, {:.3g}, {:.3g}) m is more than {} m outside the "
+                              "scene's bounds; check the plan's distances and units",
+                              w.step + 1, ToString(w.kind), p.x(), p.y(), p.z(), kGoalMarginM));
+    bounds.extend(p);
+  }
   bounds = Box3(bounds.min().array() - 0.3, bounds.max().array() + 0.3);
 
   std::mt19937_64 rng(options.seed);
@@ -157,6 +170,8 @@ Trajectory PlanTrajectory(const Scene& scene, int object_id, const std::vector<S
   for (size_t k = 1; k < waypoints.size(); ++k) {
     const SemanticWaypoint& w = waypoints[k];
     const std::string where = fmt::format("plan: step {} ({})", w.step + 1, ToString(w.kind));
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() > options.time_budget_s)
+      throw Error(fmt::format("{}: the planning time budget of {} s is spent", where, options.time_budget_s));
     const auto t_segment = std::chrono::steady_clock::now();
     TrajectorySegment seg;
     seg.to_waypoint = static_cast<int>(k);

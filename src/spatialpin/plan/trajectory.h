@@ -32,6 +32,9 @@ struct TrajectoryOptions {
   double start_offset_max_m = 0.2;         // search radius for a start in collision
   double approach_max_m = 0.2;             // search radius for where a fine-checked approach to a goal starts
   uint64_t seed = 1;                       // k-means, resampling and RRT*
+  // Planning stops with an error once this is spent (checked between
+  // segments), so a hostile plan cannot hold a worker for ever.
+  double time_budget_s = 60;
 };
 
 struct TimedPose {
