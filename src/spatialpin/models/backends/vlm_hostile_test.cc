@@ -2,7 +2,11 @@
 // message or cassette in any encoding, a huge body is refused rather than
 // held, only http(s) URLs are fetched, and a tiny timeout is still a timeout.
 
+#include <unistd.h>
+
 #include <chrono>
+#include <filesystem>
+#include <memory>
 #include <string>
 
 #include <fmt/format.h>
@@ -12,6 +16,8 @@
 
 #include "spatialpin/models/backends/http_transport.h"
 #include "spatialpin/models/backends/openai_vlm.h"
+#include "spatialpin/models/backends/vlm_cassette.h"
+#include "spatialpin/util/file_bytes.h"
 #include "spatialpin/util/expect_error_test.h"
 
 #include "spatialpin/models/backends/fake_openai_server_test.h"  // httplib last
@@ -65,6 +71,26 @@ TEST(VlmHostile, AJsonEscapedKeyInTheReplyIsRedactedOnceDecoded) {
   const VlmReply reply = OpenAiVlm(Config(server.BaseUrl())).Complete(Ask());
   ExpectNoKey(reply.text);
   EXPECT_THAT(reply.text, HasSubstr("your key is [redacted], mixed: [redacted]"));
+}
+
+TEST(VlmHostile, ARecordedCassetteNeverHoldsAnEscapedKey) {
+  const std::string body = R"({"choices": [{"message": {"role": "assistant", "content": "echo )" +
+                           JsonEscapedEveryChar(kKey) + R"("}}]})";
+  FakeOpenAiServer server({{200, body}});
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("sp_vlm_hostile_cassette_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  RecordingVlm(std::make_unique<OpenAiVlm>(Config(server.BaseUrl())), dir).Complete(Ask());
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    ++files;
+    const std::string bytes = ReadFileBytes(e.path());
+    ExpectNoKey(bytes);
+    EXPECT_THAT(bytes, Not(HasSubstr(JsonEscapedEveryChar(kKey).substr(0, 30))));
+    EXPECT_THAT(bytes, HasSubstr("echo [redacted]"));
+  }
+  EXPECT_EQ(files, 1);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(VlmHostile, AnEscapedKeyInAnErrorIsRedacted) {
