@@ -20,6 +20,7 @@
 
 #include "spatialpin/cli/cli_run_test.h"
 #include "spatialpin/util/file_bytes.h"
+#include "spatialpin/util/file_lock.h"
 
 namespace {
 
@@ -109,7 +110,7 @@ TEST_F(HostileInput, A100KbQuestionIsRefusedQuicklyWithAShortMessage) {
   while (question.size() < 100000) question += " the";
   Write(*root_ / "question.txt", question + "?");
   const CliResult r = Bounded("ask " + Quote(Scene()) + " -q \"$(cat " + Quote(*root_ / "question.txt") + ")\"");
-  ExpectRefused(r, "is 100001 bytes long (limit 2000)");
+  ExpectRefused(r, "is 100002 bytes long (limit 2000)");
 }
 
 TEST_F(HostileInput, AnEmptyQuestionIsAnError) {
@@ -137,12 +138,33 @@ TEST_F(HostileInput, AThousandBoxesAreRefusedBeforeAnyWork) {
   ExpectRefused(r, (f / "objects.json").string() + ": lists 1000 objects; at most 256 objects per frame");
 }
 
+TEST_F(HostileInput, A200MbMeshFailsItsObjectBeforeAnyByteIsReadAndTheOthersAreKept) {
+  const fs::path f = FrameCopy();
+  fs::remove(f / "meshes" / "obj_1.ply");
+  std::ofstream(f / "meshes" / "obj_1.obj").close();
+  fs::resize_file(f / "meshes" / "obj_1.obj", 200u << 20);  // sparse: no 200 MB written
+  const CliResult r = Bounded("scene " + Quote(f) + " -o " + Quote(*root_ / "s_huge_mesh") + " --icosphere-level 1");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("2 of 3 objects reconstructed"));
+  EXPECT_THAT(r.out, HasSubstr((f / "meshes" / "obj_1.obj").string() + ": mesh file is 200 MB; at most 128 MB is read"));
+}
+
+TEST_F(HostileInput, ADegenerateMeshIsNamedNotReportedAsNanFocalLengths) {
+  const fs::path f = FrameCopy();
+  fs::remove(f / "meshes" / "obj_1.ply");
+  Write(f / "meshes" / "obj_1.obj", "v 0.1 0.1 0.1\nv 0.1 0.1 0.1\nv 0.1 0.1 0.1\nf 1 2 3\n");
+  const CliResult r = Bounded("scene " + Quote(f) + " -o " + Quote(*root_ / "s_degenerate") + " --icosphere-level 1");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr((f / "meshes" / "obj_1.obj").string() + ": mesh is degenerate"));
+  EXPECT_THAT(r.out + r.err, Not(HasSubstr("nan")));
+}
+
 TEST_F(HostileInput, AGoal1000KmAwayIsRefusedNotPlannedForever) {
   const fs::path plan = *root_ / "far_plan.txt";
   Write(plan, "translate_tar_obj(1, 2, [100000000, 0, 0])\n");
   const CliResult r = Bounded("plan " + Quote(Scene()) + " --plan " + Quote(plan) + " -o " + Quote(*root_ / "p_far") + " --no-video");
-  ExpectRefused(r, "plan: step 1 (translate_tar_obj): the goal (1e+06, ");
-  EXPECT_THAT(r.err, HasSubstr("outside the scene's bounds"));
+  ExpectRefused(r, "spatialpin: error: plan: step 1 (translate_tar_obj): the goal (");
+  EXPECT_THAT(r.err, HasSubstr("m is more than 2 m outside the scene's bounds"));
 }
 
 TEST_F(HostileInput, ASubMillisecondVlmTimeoutIsRefused) {
@@ -190,8 +212,44 @@ TEST_F(HostileInput, RunForceKeepsTheUsersOwnFiles) {
   Write(out / "report.html", "my report");
   fs::remove(out / "01_scene" / "chapter1.tex");
   const CliResult again = Bounded("run " + Quote(Frame()) + " -o " + Quote(out) + " --force --no-video --icosphere-level 1");
-  ExpectRefused(again, (out / "report.html").string() + ": exists and no earlier run wrote it");
+  ExpectRefused(again, (out / "report.html").string() + ": exists and no earlier run's report stage wrote it");
   EXPECT_EQ(ReadFileBytes(out / "report.html"), "my report");
+}
+
+TEST_F(HostileInput, ASecondBatchOnTheSameFolderIsRefusedAndOtherQuestionsRedoTheFrame) {
+  const fs::path out = *root_ / "b_twice";
+  const std::string batch = "batch " + Quote(*root_ / "synth") + " -o " + Quote(out) + " --icosphere-level 1 ";
+  const CliResult first = Bounded(batch + "-q 'How far apart are object 0 and object 1?'");
+  ASSERT_EQ(first.code, 0) << first.err;
+  const std::string summary = ReadFileBytes(out / "summary.jsonl");
+  const std::string answers = ReadFileBytes(out / "scene_0000" / "answers.jsonl");
+  {
+    // The first run still holding OUT: the second once wrote a summary saying every frame failed.
+    const spatialpin::FileLock running(out / ".summary.jsonl.lock", "spatialpin batch (the first run)");
+    ExpectRefused(Bounded(batch + "-q 'How far apart are object 0 and object 1?'"), "another run is writing this folder");
+    EXPECT_EQ(ReadFileBytes(out / "summary.jsonl"), summary);
+  }
+  // Resumed with another question: the frame is redone, not kept with the old answers.
+  const CliResult other = Bounded(batch + "-q 'How tall is object 2?'");
+  ASSERT_EQ(other.code, 0) << other.err;
+  EXPECT_THAT(other.out, HasSubstr("(0 finished earlier)"));
+  const std::string redone = ReadFileBytes(out / "scene_0000" / "answers.jsonl");
+  EXPECT_NE(redone, answers);
+  EXPECT_THAT(redone, HasSubstr("How tall is object 2?"));
+  EXPECT_THAT(redone, Not(HasSubstr("How far apart")));
+}
+
+TEST_F(HostileInput, ASceneOverAnOlderOneLeavesNoStaleMesh) {
+  const fs::path out = *root_ / "s_stale";
+  const CliResult older = Bounded("scene " + Quote(Frame()) + " -o " + Quote(out) + " --icosphere-level 1");
+  ASSERT_EQ(older.code, 0) << older.err;
+  fs::copy_file(out / "meshes" / "obj_0.ply", out / "meshes" / "obj_7.ply");  // as an older scene left it
+  Write(out / "meshes" / "notes.txt", "mine");
+  const CliResult r = Bounded("scene " + Quote(Frame()) + " -o " + Quote(out) + " --icosphere-level 1");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out / "meshes" / "obj_7.ply"));
+  EXPECT_TRUE(fs::exists(out / "meshes" / "obj_0.ply"));
+  EXPECT_EQ(ReadFileBytes(out / "meshes" / "notes.txt"), "mine");
 }
 
 TEST_F(HostileInput, NonUtf8QuestionsAreRefusedBeforeAnyWork) {

@@ -1,5 +1,6 @@
 #include "spatialpin/run/run_job.h"
 
+#include <algorithm>
 #include <memory>
 
 #include <fmt/format.h>
@@ -51,11 +52,16 @@ std::vector<StageOutcome> RunJob(const ScenePipeline& pipeline, const PipelineOp
   if (fs::is_directory(input.source) && Inside(out, input.source))
     throw Error(fmt::format("{}: the output folder is inside the input frame folder {}; choose an -o outside it",
                             o.out.string(), input.source.string()));
-  // report.html is rewritten by every run: one that no run of ours wrote is the user's, --force or not.
-  if (fs::exists(out / "report.html") && !fs::exists(out / "run.json"))
-    throw Error(fmt::format("{}: exists and no earlier run wrote it (no run.json beside it); move it away or "
-                            "choose another -o",
-                            (out / "report.html").string()));
+  // report.html is rewritten by every run: one that no earlier report stage
+  // listed in its manifest is the user's, --force or not (run.json alone
+  // proves nothing: a run stopped before its report writes it too).
+  if (fs::exists(out / "report.html")) {
+    const auto manifest = ReadStageManifest(StageDir(out, kReport, "report"));
+    const nlohmann::json outputs = manifest ? manifest->value("outputs", nlohmann::json::array()) : nlohmann::json::array();
+    if (std::find(outputs.begin(), outputs.end(), "report.html") == outputs.end())
+      throw Error(fmt::format("{}: exists and no earlier run's report stage wrote it; move it away or choose another -o",
+                              (out / "report.html").string()));
+  }
   PrepareOutputDir(out, "run.json", o.force, fs::is_directory(input.source) ? input.source : fs::path());
 
   const fs::path frame_dir = StageDir(out, kInput, "input") / "frame";

@@ -410,6 +410,43 @@ TEST_F(Server, APlanItCannotUseIsA400) {
   EXPECT_EQ(ErrorOf(post_plan(42), 400)["code"], "bad_request");
 }
 
+// Issue 16: a 50 KB plan line crashed the server (std::regex recursion), a
+// 1,000 km goal pinned a worker for ever, a 100 KB question answered 500
+// bad_alloc. Each is now a clear answer, and the server goes on serving.
+TEST_F(Server, HostileBodiesGetClearErrorsAndTheServerGoesOn) {
+  Start();
+  auto c = Client();
+  const auto posted = c.Post("/v1/scene", PartsOf(Frame(0)));
+  ASSERT_TRUE(posted);
+  ASSERT_EQ(posted->status, 200);
+  const json scene = json::parse(posted->body);
+  const std::string id = scene["scene_id"];
+  std::vector<int> ok_ids;
+  for (const json& o : scene["scene"]["objects"])
+    if (o["status"] == "ok") ok_ids.push_back(o["id"]);
+  ASSERT_GE(ok_ids.size(), 2u);
+  const auto post_plan = [&](const std::string& plan) {
+    return c.Post("/v1/plan", json({{"scene_id", id}, {"plan", plan}}).dump(), "application/json");
+  };
+  EXPECT_THAT(ErrorOf(post_plan(fmt::format("rotate_self({}, z, {})", ok_ids[0], std::string(50000, '5'))), 400)["message"]
+                  .get<std::string>(),
+              HasSubstr("request plan: the plan line 1 is 500"));
+  EXPECT_THAT(ErrorOf(post_plan(fmt::format("translate_tar_obj({}, {}, [100000000, 0, 0])", ok_ids[0], ok_ids[1])), 400)
+                  ["message"].get<std::string>(),
+              HasSubstr("outside the scene's bounds"));
+  std::string question = "How far apart are";
+  while (question.size() < 100000) question += " the";
+  const auto asked = c.Post("/v1/ask", json({{"scene_id", id}, {"questions", {question}}}).dump(), "application/json");
+  ASSERT_TRUE(asked);
+  ASSERT_EQ(asked->status, 200) << asked->body.substr(0, 300);
+  const std::string message = json::parse(asked->body)["answers"][0]["error"]["message"];
+  EXPECT_THAT(message, HasSubstr("bytes long (limit 2000)"));
+  EXPECT_LT(message.size(), 1000u);
+  const auto health = c.Get("/healthz");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
+}
+
 TEST_F(Server, TheStoreKeepsTheMostRecentScenes) {
   ServerOptions options;
   options.max_scenes = 1;
