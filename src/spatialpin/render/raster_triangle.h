@@ -159,8 +159,13 @@ typedef int8_t V16b __attribute__((vector_size(16)));
 // ones or all zeros, so any byte of a lane serves, whatever the endianness.
 inline void Or4(uint8_t* row, V4i wa, V4i wb, V4i wc) {
   const V4i covered = (wa | wb | wc) >= 0;
+#if defined(__clang__)  // the same byte gather: clang has no __builtin_shuffle (the fuzz build)
+  const V16b lanes = reinterpret_cast<V16b>(covered);
+  const V16b bytes = __builtin_shufflevector(lanes, lanes, 0, 4, 8, 12, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0);
+#else
   const V16b bytes = __builtin_shuffle(reinterpret_cast<V16b>(covered),
                                        V16b{0, 4, 8, 12, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
+#endif
   uint32_t word, old;
   std::memcpy(&word, &bytes, 4);
   std::memcpy(&old, row, 4);

@@ -431,7 +431,7 @@ TEST_F(Server, HostileBodiesGetClearErrorsAndTheServerGoesOn) {
   EXPECT_THAT(ErrorOf(post_plan(fmt::format("rotate_self({}, z, {})", ok_ids[0], std::string(50000, '5'))), 400)["message"]
                   .get<std::string>(),
               HasSubstr("request plan: the plan line 1 is 500"));
-  EXPECT_THAT(ErrorOf(post_plan(fmt::format("translate_tar_obj({}, {}, [100000000, 0, 0])", ok_ids[0], ok_ids[1])), 400)
+  EXPECT_THAT(ErrorOf(post_plan(fmt::format("translate_tar_obj({}, {}, [100000000, 0, 0])", ok_ids[0], ok_ids[1])), 422)
                   ["message"].get<std::string>(),
               HasSubstr("outside the scene's bounds"));
   std::string question = "How far apart are";

@@ -5,7 +5,9 @@
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
+#include "spatialpin/image/frame_limits.h"
 #include "spatialpin/image/image_io.h"
+#include "spatialpin/util/bounded_text.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
@@ -17,12 +19,17 @@ FileMaskSegmenter FileMaskSegmenter::FromFolder(const std::filesystem::path& mas
     throw Error(fmt::format("file-masks: mask folder {} does not exist", masks_dir.string()));
   }
   static const std::regex kName(R"(obj_(\d+)\.png)");
-  std::map<int, cv::Mat> masks;
+  std::map<int, std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(masks_dir)) {
     std::smatch m;
     const std::string name = entry.path().filename().string();
-    if (std::regex_match(name, m, kName)) masks[std::stoi(m[1])] = ReadMask(entry.path());
+    if (std::regex_match(name, m, kName)) files[ToInt(m[1], entry.path().string() + ": object id")] = entry.path();
   }
+  if (files.size() > kMaxFrameObjects)  // before reading: each is a full-size image
+    throw Error(fmt::format("file-masks: {} holds {} object masks; at most {} objects per frame are supported",
+                            masks_dir.string(), files.size(), kMaxFrameObjects));
+  std::map<int, cv::Mat> masks;
+  for (const auto& [id, path] : files) masks[id] = ReadMask(path);
   if (masks.empty()) {
     throw Error(fmt::format("file-masks: {} holds no obj_<id>.png mask", masks_dir.string()));
   }

@@ -1,9 +1,13 @@
 #include "spatialpin/models/backends/file_masks.h"
 
+#include <unistd.h>
+
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "spatialpin/image/image_io.h"
 #include "spatialpin/util/error.h"
+#include "spatialpin/util/expect_error_test.h"
 
 namespace spatialpin {
 namespace {
@@ -28,6 +32,22 @@ TEST(FileMaskSegmenter, ReadsAFolderAndLooksUpById) {
   EXPECT_THROW(seg.Segment(cv::Mat::zeros(10, 10, CV_8UC3), prompt), Error);  // size mismatch
   std::filesystem::remove_all(dir);
   EXPECT_THROW(FileMaskSegmenter::FromFolder(dir), Error);
+}
+
+// Issue 16: an id beyond int was an internal std::stoi error; 300 masks were all read.
+TEST(FileMaskSegmenter, HostileFolderContentsAreRefusedNamingThem) {
+  const auto dir = std::filesystem::temp_directory_path() / ("spatialpin_file_masks_hostile_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const cv::Mat m = cv::Mat::zeros(4, 4, CV_8UC1);
+  WriteMask(dir / "obj_99999999999999999999.png", m);
+  EXPECT_THAT(testing::ErrorOf([&] { FileMaskSegmenter::FromFolder(dir); }),
+              ::testing::HasSubstr("obj_99999999999999999999.png: object id: '99999999999999999999' is not a number in range"));
+  std::filesystem::remove(dir / "obj_99999999999999999999.png");
+  for (int i = 0; i < 300; ++i) WriteMask(dir / ("obj_" + std::to_string(i) + ".png"), m);
+  EXPECT_THAT(testing::ErrorOf([&] { FileMaskSegmenter::FromFolder(dir); }),
+              ::testing::HasSubstr("holds 300 object masks; at most 256"));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
