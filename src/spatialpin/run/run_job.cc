@@ -1,5 +1,6 @@
 #include "spatialpin/run/run_job.h"
 
+#include <algorithm>
 #include <memory>
 
 #include <fmt/format.h>
@@ -29,20 +30,6 @@ std::string BackendText(const nlohmann::json& describe) {
   return s;
 }
 
-// What else changes the scene besides the backends and the frame.
-nlohmann::json SceneParameters(const PipelineOptions& o, const ScenePipeline& pipeline) {
-  const auto& t = o.reconstruct.templates;
-  return {{"backends", pipeline.Describe()},
-          {"shot_angle", o.shot_angle ? ToString(*o.shot_angle) : ""},
-          {"depth_lift", o.depth_lift},
-          {"one_step", !o.two_step},
-          {"icosphere_level", t.icosphere_level},
-          {"template_weights", {t.weights.alpha, t.weights.beta, t.weights.gamma}},
-          {"model_card", o.model_card},
-          {"vlm_model", o.vlm ? o.vlm->model : ""},
-          {"vlm_replay", o.vlm ? o.vlm->replay_dir : ""}};
-}
-
 bool Inside(const fs::path& path, const fs::path& folder) {
   const fs::path rel = fs::weakly_canonical(path).lexically_relative(fs::weakly_canonical(folder));
   return !rel.empty() && *rel.begin() != "..";
@@ -61,6 +48,20 @@ std::vector<StageOutcome> RunJob(const ScenePipeline& pipeline, const PipelineOp
   if (fs::exists(out) && Inside(input.source, out))
     throw Error(fmt::format("{}: the input is inside the output folder {}; choose another -o", input.source.string(),
                             o.out.string()));
+  // Copying a frame folder into itself never ends (it once filled the input with a 9.5 MB tree).
+  if (fs::is_directory(input.source) && Inside(out, input.source))
+    throw Error(fmt::format("{}: the output folder is inside the input frame folder {}; choose an -o outside it",
+                            o.out.string(), input.source.string()));
+  // report.html is rewritten by every run: one that no earlier report stage
+  // listed in its manifest is the user's, --force or not (run.json alone
+  // proves nothing: a run stopped before its report writes it too).
+  if (fs::exists(out / "report.html")) {
+    const auto manifest = ReadStageManifest(StageDir(out, kReport, "report"));
+    const nlohmann::json outputs = manifest ? manifest->value("outputs", nlohmann::json::array()) : nlohmann::json::array();
+    if (std::find(outputs.begin(), outputs.end(), "report.html") == outputs.end())
+      throw Error(fmt::format("{}: exists and no earlier run's report stage wrote it; move it away or choose another -o",
+                              (out / "report.html").string()));
+  }
   PrepareOutputDir(out, "run.json", o.force, fs::is_directory(input.source) ? input.source : fs::path());
 
   const fs::path frame_dir = StageDir(out, kInput, "input") / "frame";
