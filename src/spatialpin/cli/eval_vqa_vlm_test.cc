@@ -171,5 +171,33 @@ TEST_F(EvalVqaVlm, CompareWithAVlmAsksItBesideTheGeometricAnswer) {
   EXPECT_THAT(prompts[6].first, HasSubstr("Question about the change: Did the camera move?"));
 }
 
+TEST_F(EvalVqaVlm, ARecordedRunReplaysOfflineWithTheSameReplies) {
+  const fs::path bench = Pair();
+  std::vector<ScriptedReply> script;
+  for (int frame = 0; frame < 2; ++frame)
+    for (const ScriptedReply& s : ThreeObjectScene()) script.push_back(s);
+  for (const ScriptedReply& s : Answers("12 cm")) script.push_back(s);
+  {
+    FakeOpenAiServer server(script);
+    const auto r = RunCli("eval vqa --bench " + Quote(bench) + " --answerer vlm -o " + Quote(dir_ / "live") + Vlm(server) +
+                              " --vlm-record " + Quote(dir_ / "cassette"),
+                          dir_);
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  // No server now: every request is answered from the cassette.
+  const auto r = RunCli("eval vqa --bench " + Quote(bench) + " --answerer vlm -o " + Quote(dir_ / "replay") +
+                            " --vlm-model test-model --icosphere-level 1 --vlm-replay " + Quote(dir_ / "cassette"),
+                        dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto live = Results(dir_ / "live"), replay = Results(dir_ / "replay");
+  ASSERT_EQ(live.size(), replay.size());
+  for (size_t i = 0; i < live.size(); ++i) {
+    nlohmann::json a = live[i], b = replay[i];
+    a.erase("seconds");
+    b.erase("seconds");
+    EXPECT_EQ(a, b) << i;
+  }
+}
+
 }  // namespace
 }  // namespace spatialpin
