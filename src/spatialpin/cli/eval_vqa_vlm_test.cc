@@ -79,6 +79,15 @@ std::vector<ScriptedReply> Answers(const std::string& answer) {
   return std::vector<ScriptedReply>(100, {200, CompletionBody("Reasoning: from what is shown.\nAnswer: " + answer)});
 }
 
+// Both frames' progressive prompting, then `answers`.
+std::vector<ScriptedReply> PairScript(const std::vector<ScriptedReply>& answers) {
+  std::vector<ScriptedReply> script;
+  for (int frame = 0; frame < 2; ++frame)
+    for (const ScriptedReply& s : ThreeObjectScene()) script.push_back(s);
+  script.insert(script.end(), answers.begin(), answers.end());
+  return script;
+}
+
 TEST_F(EvalVqaVlm, TheVlmAloneSeesTheImagesAndTheQuestionOnly) {
   const fs::path bench = Pair();
   FakeOpenAiServer server(Answers("7 cm"));
@@ -101,10 +110,7 @@ TEST_F(EvalVqaVlm, TheVlmAloneSeesTheImagesAndTheQuestionOnly) {
 
 TEST_F(EvalVqaVlm, WithSpatialPinTheVlmGetsBothContextsAndTheCameraChange) {
   const fs::path bench = Pair();
-  std::vector<ScriptedReply> script;
-  for (int frame = 0; frame < 2; ++frame)
-    for (const ScriptedReply& s : ThreeObjectScene()) script.push_back(s);
-  for (const ScriptedReply& s : Answers("12 cm")) script.push_back(s);
+  std::vector<ScriptedReply> script = PairScript(Answers("12 cm"));
   FakeOpenAiServer server(script);
   const auto r =
       RunCli("eval vqa --bench " + Quote(bench) + " --answerer vlm -o " + Quote(dir_ / "out") + Vlm(server), dir_);
@@ -151,10 +157,8 @@ TEST_F(EvalVqaVlm, AnUnreadableAnswerIsAskedAgainWithTheComplaint) {
 
 TEST_F(EvalVqaVlm, CompareWithAVlmAsksItBesideTheGeometricAnswer) {
   const fs::path pair = Pair() / "pair_0000";
-  std::vector<ScriptedReply> script;
-  for (int frame = 0; frame < 2; ++frame)
-    for (const ScriptedReply& s : ThreeObjectScene()) script.push_back(s);
-  script.push_back({200, CompletionBody("Reasoning: the camera is elsewhere.\nAnswer: yes")});
+  std::vector<ScriptedReply> script =
+      PairScript({{200, CompletionBody("Reasoning: the camera is elsewhere.\nAnswer: yes")}});
   FakeOpenAiServer server(script);
   const auto r = RunCli("compare " + Quote(pair / "a") + " " + Quote(pair / "b") +
                             " -q 'Did the camera move?' --json --vlm" + Vlm(server),
@@ -173,10 +177,7 @@ TEST_F(EvalVqaVlm, CompareWithAVlmAsksItBesideTheGeometricAnswer) {
 
 TEST_F(EvalVqaVlm, ARecordedRunReplaysOfflineWithTheSameReplies) {
   const fs::path bench = Pair();
-  std::vector<ScriptedReply> script;
-  for (int frame = 0; frame < 2; ++frame)
-    for (const ScriptedReply& s : ThreeObjectScene()) script.push_back(s);
-  for (const ScriptedReply& s : Answers("12 cm")) script.push_back(s);
+  std::vector<ScriptedReply> script = PairScript(Answers("12 cm"));
   {
     FakeOpenAiServer server(script);
     const auto r = RunCli("eval vqa --bench " + Quote(bench) + " --answerer vlm -o " + Quote(dir_ / "live") + Vlm(server) +
