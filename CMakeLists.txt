@@ -102,6 +102,14 @@ set_source_files_properties(
   ${SP_SRC_ROOT}/spatialpin/mesh/convex_hull_cgal.cc
   PROPERTIES COMPILE_OPTIONS "-O2;-DNDEBUG")
 
+# LibTorch's headers do not compile with clang 14 as C++20 (an incomplete
+# c10::IValue in std::vector's constexpr members): with clang (the fuzz
+# build) that one file is compiled as C++17.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set_source_files_properties(${SP_SRC_ROOT}/spatialpin/models/backends/torch_runner.cc
+                              PROPERTIES COMPILE_OPTIONS "-std=c++17")
+endif()
+
 # LibTorch's headers cost ~20 s and 1.2 GB per translation unit: only
 # models/backends/torch_runner.cc includes them (no header of ours does), and
 # consumers of sp_models link LibTorch without seeing its include path.

@@ -76,7 +76,8 @@ ModelsConfig ModelsConfig::FromJson(const nlohmann::json& j, const std::filesyst
                       {"detector", {}, &c.detector},
                       {"reconstructor", {"auto", "file", "depth-lift"}, &c.reconstructor}};
   for (const auto& [key, value] : j.items()) {
-    const auto k = std::find_if(std::begin(keys), std::end(keys), [&](const Key& x) { return key == x.name; });
+    // Captured by name, not as the binding: clang 14 (the fuzz build) cannot capture structured bindings.
+    const auto k = std::find_if(std::begin(keys), std::end(keys), [&name = key](const Key& x) { return name == x.name; });
     if (k == std::end(keys))
       throw Error(fmt::format("{}: unknown key \"{}\" (expected depth, intrinsics, segmenter, inpainter, detector or "
                               "reconstructor)",
