@@ -162,7 +162,7 @@ def synth(
 ) -> dict[str, Any]: ...
 def eval_vqa(
     bench: _Path,
-    answerer: Literal["geometric"] | Callable[[dict[str, Any], list[Scene]], str] = "geometric",
+    answerer: Literal["geometric", "vlm", "vlm-only"] | Callable[[dict[str, Any], list[Scene]], str] = "geometric",
     out: _Path | None = None,
     jobs: int = 1,
     **options: Any,
