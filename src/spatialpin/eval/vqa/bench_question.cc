@@ -72,7 +72,7 @@ void ForEachJsonLine(const fs::path& file, const std::function<void(const nlohma
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number beyond double
       throw Error(fmt::format("{}: not JSON ({})", where, e.what()));
     }
     fn(j, where);

@@ -96,7 +96,7 @@ SpatialRgptImport ImportSpatialRgpt(const fs::path& jsonl, const fs::path& image
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number beyond double
       throw Error(fmt::format("{}: not JSON ({})", where, e.what()));
     }
     const JsonAt entry(j, where);

@@ -77,7 +77,7 @@ std::unordered_map<std::string, int64_t> ParseVocab(const std::filesystem::path&
   nlohmann::json json;
   try {
     json = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number beyond double
     throw Error(path.string() + ": not JSON: " + e.what());
   }
   if (!json.is_object()) throw Error(path.string() + ": expected an object of token -> id");

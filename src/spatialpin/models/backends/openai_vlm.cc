@@ -78,6 +78,8 @@ VlmReply ParseChatCompletion(const std::string& body, const std::string& what) {
     const bool cut_short = e.byte >= body.size() && body.find_first_of("{[") != std::string::npos;
     throw Error(fmt::format("{}: the reply is {}: \"{}\"", what, cut_short ? "truncated JSON" : "not JSON",
                             BodyExcerpt(body)));
+  } catch (const json::exception&) {  // out_of_range: a number beyond double ("777e777", found by fuzz/vlm_reply)
+    throw Error(fmt::format("{}: the reply is not valid JSON (a number out of range): \"{}\"", what, BodyExcerpt(body)));
   }
   if (const std::string message = ErrorMessage(j); !message.empty())
     throw Error(fmt::format("{}: the server reported an error: {}", what, BodyExcerpt(message)));

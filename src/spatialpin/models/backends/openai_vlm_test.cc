@@ -244,6 +244,13 @@ TEST(OpenAiVlm, AKeyEchoedByTheServerIsRedacted) {
   FaultError({{200, std::string(185, ' ') + "oops " + kKey}});
 }
 
+TEST(ParseChatCompletion, ANumberBeyondDoubleIsAnErrorNamingTheReply) {
+  // Found by fuzz/vlm_reply: nlohmann's out_of_range escaped as an internal error.
+  for (const char* body : {"777e777", R"({"choices": [{"message": {"content": "x"}}], "usage": {"total_tokens": 1e999}})"})
+    EXPECT_THAT(ErrorOf([&] { ParseChatCompletion(body, "test backend"); }),
+                HasSubstr("test backend: the reply is not valid JSON (a number out of range)"));
+}
+
 TEST(ParseChatCompletion, ReadsTheShapesRealServersSend) {
   // llama.cpp's server: extra timing fields, content as a string.
   const VlmReply llama = ParseChatCompletion(
