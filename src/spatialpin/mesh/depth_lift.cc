@@ -12,10 +12,53 @@
 namespace spatialpin {
 namespace {
 
+// Neighbouring pixels lie on one surface when their depths differ by less
+// than this (an occluding edge is a jump; the sensor's noise grows with depth).
+constexpr double kStepAbsM = 0.012;
+constexpr double kStepRel = 0.02;
+
 double Median(std::vector<double> v) {
   auto mid = v.begin() + v.size() / 2;
   std::nth_element(v.begin(), mid, v.end());
   return *mid;
+}
+
+struct SurfacePieces {
+  cv::Mat label;                            // CV_32S piece index, -1 outside the mask or without depth
+  std::vector<std::vector<double>> depths;  // per piece
+  int largest = -1;
+};
+
+SurfacePieces DepthConnectedPieces(const cv::Mat& mask, const cv::Rect& box, const cv::Mat& depth_m) {
+  SurfacePieces p;
+  p.label = cv::Mat(mask.size(), CV_32S, cv::Scalar(-1));
+  std::vector<bool> seen(std::size_t(box.area()), false);
+  std::vector<cv::Point> members;
+  for (int v0 = box.y; v0 < box.y + box.height; ++v0)
+    for (int u0 = box.x; u0 < box.x + box.width; ++u0) {
+      auto visited = [&](const cv::Point& q) { return seen[std::size_t(q.y - box.y) * box.width + (q.x - box.x)]; };
+      auto valid = [&](const cv::Point& q) { return mask.at<uint8_t>(q) && depth_m.at<float>(q) > 0; };
+      if (!valid({u0, v0}) || visited({u0, v0})) continue;
+      const int k = int(p.depths.size());
+      p.depths.emplace_back();
+      members.assign(1, {u0, v0});
+      seen[std::size_t(v0 - box.y) * box.width + (u0 - box.x)] = true;
+      for (std::size_t i = 0; i < members.size(); ++i) {
+        const cv::Point q = members[i];
+        const float z = depth_m.at<float>(q);
+        p.label.at<int>(q) = k;
+        p.depths[k].push_back(z);
+        const double tol = std::max(kStepAbsM, kStepRel * z);
+        for (const cv::Point d : {cv::Point(1, 0), cv::Point(-1, 0), cv::Point(0, 1), cv::Point(0, -1)}) {
+          const cv::Point r = q + d;
+          if (!box.contains(r) || visited(r) || !valid(r) || std::abs(depth_m.at<float>(r) - z) >= tol) continue;
+          seen[std::size_t(r.y - box.y) * box.width + (r.x - box.x)] = true;
+          members.push_back(r);
+        }
+      }
+      if (p.largest < 0 || p.depths[k].size() > p.depths[p.largest].size()) p.largest = k;
+    }
+  return p;
 }
 
 }  // namespace
@@ -30,18 +73,32 @@ TriangleMesh DepthLift(const PinholeCamera& camera, const cv::Mat& mask, const c
   const cv::Rect box = cv::boundingRect(inner);
   const int stride = std::max(1, static_cast<int>(std::ceil(std::max(box.width, box.height) / double(opt.max_grid))));
 
-  std::vector<double> depths;
-  for (int v = box.y; v < box.y + box.height; ++v)
-    for (int u = box.x; u < box.x + box.width; ++u)
-      if (inner.at<uint8_t>(v, u) && depth_m.at<float>(v, u) > 0) depths.push_back(depth_m.at<float>(v, u));
+  // The object's surface is depth-continuous: pixels joined by small depth
+  // steps form pieces, and the largest piece is the object. Other pieces
+  // count when they lie within its depth span (a face cut off by a depth
+  // hole); what lies beyond it is background seen through the mask's edge.
+  // (A band around the median depth would also cut off an object's own faces
+  // that recede from the camera, such as a box's top seen from above.)
+  const SurfacePieces pieces = DepthConnectedPieces(inner, box, depth_m);
+  if (pieces.largest < 0) throw Error("depth-lift: fewer than 20 mask pixels have valid depth");
+  std::vector<double> depths = pieces.depths[pieces.largest];
   if (depths.size() < 20) throw Error("depth-lift: fewer than 20 mask pixels have valid depth");
-  const double med = Median(depths);
+  std::sort(depths.begin(), depths.end());
+  const double med = depths[depths.size() / 2];
   std::vector<double> dev(depths.size());
   for (size_t i = 0; i < depths.size(); ++i) dev[i] = std::abs(depths[i] - med);
   const double band = std::max(opt.outlier_floor_m, opt.outlier_mads * 1.4826 * Median(dev));
+  const double near = depths[depths.size() / 50] - band, far = depths[depths.size() - 1 - depths.size() / 50] + band;
+  std::vector<bool> keep(pieces.depths.size(), false);
+  for (size_t k = 0; k < pieces.depths.size(); ++k) {
+    const std::vector<double>& d = pieces.depths[k];
+    if (d.empty()) continue;
+    const double m = Median(d);
+    keep[k] = int(k) == pieces.largest || (m >= near && m <= far);
+  }
   auto usable = [&](int u, int v) {
-    const float d = depth_m.at<float>(v, u);
-    return inner.at<uint8_t>(v, u) && d > 0 && std::abs(d - med) <= band;
+    const int k = pieces.label.at<int>(v, u);
+    return k >= 0 && keep[k];
   };
 
   // Visible surface on the sampling grid, plus every border pixel so the rim
@@ -59,9 +116,35 @@ TriangleMesh DepthLift(const PinholeCamera& camera, const cv::Mat& mask, const c
   cv::Mat inside_distance;
   cv::distanceTransform(inner, inside_distance, cv::DIST_L2, 5);
   std::vector<Eigen::Vector3d> rim_corrected;
+  // A border pixel without usable depth (the projector's shadow beside a
+  // nearer object, a dark or grazing face, background depth where the colour
+  // edge and the depth edge disagree) still marks the silhouette: it takes
+  // the depth of the nearest usable pixel, if one is near. Dropping it would
+  // pull the rim, and with it the centre, toward the side that has depth.
+  cv::Mat no_depth(inner.size(), CV_8U, cv::Scalar(255)), to_usable, nearest;
+  for (int v = box.y; v < box.y + box.height; ++v)
+    for (int u = box.x; u < box.x + box.width; ++u)
+      if (usable(u, v)) no_depth.at<uint8_t>(v, u) = 0;
+  cv::distanceTransform(no_depth, to_usable, nearest, cv::DIST_L2, 5, cv::DIST_LABEL_PIXEL);
+  std::vector<cv::Point> labelled(1);
+  for (int v = box.y; v < box.y + box.height; ++v)
+    for (int u = box.x; u < box.x + box.width; ++u)
+      if (!no_depth.at<uint8_t>(v, u)) {
+        const int l = nearest.at<int>(v, u);
+        if (l >= int(labelled.size())) labelled.resize(l + 1);
+        labelled[l] = {u, v};
+      }
+  const double fill_px = opt.rim_fill_fraction * std::max(box.width, box.height);
   for (const auto& c : contours)
     for (const auto& p : c) {
-      if (!usable(p.x, p.y)) continue;
+      if (!usable(p.x, p.y)) {
+        const int l = nearest.at<int>(p.y, p.x);
+        if (to_usable.at<float>(p.y, p.x) > fill_px || l <= 0 || l >= int(labelled.size())) continue;
+        const Eigen::Vector3d q = camera.BackProject({p.x, p.y}, depth_m.at<float>(labelled[l]));
+        rim.push_back(q);
+        rim_corrected.push_back(q);
+        continue;
+      }
       const double z1 = depth_m.at<float>(p.y, p.x);
       rim.push_back(camera.BackProject({p.x, p.y}, z1));
       const int x0 = std::clamp(p.x - 1, 0, inner.cols - 1), x1 = std::clamp(p.x + 1, 0, inner.cols - 1);

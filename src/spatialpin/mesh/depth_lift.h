@@ -15,6 +15,9 @@ struct DepthLiftOptions {
   int erode_px = 0;           // drop edge pixels (real sensors mix object and background there)
   double outlier_mads = 5.0;  // depths further than this many MADs from the median are dropped...
   double outlier_floor_m = 0.03;  // ...but never closer than this
+  // A border pixel without usable depth takes the nearest usable pixel's
+  // depth when that is within this fraction of the mask's longer side.
+  double rim_fill_fraction = 0.15;
   // The support plane in camera coordinates (unit normal toward the camera
   // side, offset): completed points that fall below it are moved onto it, as
   // nothing of a resting object is under the table.

@@ -44,15 +44,21 @@ struct Part {
 // colour models decide; the core stays the object, the rest of the box,
 // the other objects and what lies beyond the band stay out.
 cv::Mat RefineEdge(const cv::Mat& bgr, const SupportAnalysis& s, const std::vector<cv::Mat>& masks, std::size_t i,
-                   const cv::Rect& box, int band) {
+                   const cv::Rect& box, int band, int sure_core_px) {
   const cv::Mat& mask = masks[i];
   const cv::Rect roi = (box + cv::Size(2 * band, 2 * band) - cv::Point(band, band)) & cv::Rect(0, 0, bgr.cols, bgr.rows);
   const auto disc = [](int r) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}); };
   cv::Mat core, reach;
-  cv::erode(mask(roi), core, disc(band));
+  cv::erode(mask(roi), core, disc(sure_core_px));
   cv::dilate(mask(roi), reach, disc(band));
   cv::Mat labels(roi.size(), CV_8U, cv::Scalar(cv::GC_BGD));
   labels.setTo(cv::GC_PR_BGD, reach);
+  // Where the sensor saw nothing (the projector's shadow beside a nearer
+  // object, dark or glossy faces), only colour can tell: anywhere in the box.
+  cv::Mat no_depth;
+  cv::extractChannel(s.points(roi), no_depth, 2);
+  no_depth = no_depth <= 0;
+  labels.setTo(cv::GC_PR_BGD, no_depth);
   labels.setTo(cv::GC_PR_FGD, mask(roi));
   labels.setTo(cv::GC_FGD, core);
   cv::Mat outside_box(roi.size(), CV_8U, cv::Scalar(255));
@@ -366,7 +372,9 @@ JointMasks SegmentBoxesJointly(const cv::Mat& bgr, const SupportAnalysis& s, con
   }
   for (std::size_t i = 0; i < n; ++i) {
     if (depth_masks[i].empty()) continue;
-    out.masks[i] = o.refine_band_px > 0 ? RefineEdge(bgr, s, depth_masks, i, box[i], o.refine_band_px) : depth_masks[i];
+    out.masks[i] = o.refine_band_px > 0
+                       ? RefineEdge(bgr, s, depth_masks, i, box[i], o.refine_band_px, o.sure_core_px)
+                       : depth_masks[i];
   }
   return out;
 }

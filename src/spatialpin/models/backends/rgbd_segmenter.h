@@ -34,6 +34,10 @@ struct RgbdOptions {
   // Within this many pixels of the depth mask's edge, colour (GrabCut)
   // decides where the object ends (0 = depth alone).
   int refine_band_px = 8;
+  // The depth mask shrunk by the depth-to-colour registration error (a few
+  // pixels on Kinect-class sensors) is surely the object; colour may move
+  // the rest of its edge.
+  int sure_core_px = 3;
   PlaneFitOptions plane_fit;   // for the support plane when none is given
   int plane_stride_px = 4;
 };
