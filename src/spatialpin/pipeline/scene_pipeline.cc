@@ -141,13 +141,15 @@ SceneResult ScenePipeline::Reconstruct(Frame loaded, const SceneProgress& progre
     step("object proposals");
     const std::vector<ObjectProposal> proposals = ProposeObjects(frame.rgb, frame.depth_m, *frame.camera);
     std::vector<std::string> names;
+    std::vector<cv::Mat> masks;
+    for (const ObjectProposal& p : proposals) masks.push_back(p.mask);
+    r.marks = DrawNumberedMarks(frame.rgb, masks);
     if (r.conversation && !proposals.empty()) {
-      std::vector<cv::Mat> masks;
-      for (const ObjectProposal& p : proposals) masks.push_back(p.mask);
       step("VLM regions");
-      names = r.conversation->NameMarkedRegions(DrawNumberedMarks(frame.rgb, masks), int(proposals.size()));
+      names = r.conversation->NameMarkedRegions(r.marks, int(proposals.size()));
     }
     AdoptProposals(frame, proposals, names);
+    for (std::size_t i = 0; i < proposals.size(); ++i) r.proposal_masks[frame.objects[i].id] = proposals[i].mask;
   }
   if (r.conversation) {
     step("VLM objects");
@@ -257,6 +259,12 @@ void WriteContextFiles(const Scene& scene, const cv::Mat& rgb, const fs::path& d
 
 void WriteSceneResult(SceneResult& r, const fs::path& out, bool context_files) {
   if (r.steps) WriteTwoStepOutputs(*r.steps, out / "segmentation");
+  if (!r.marks.empty()) {
+    fs::create_directories(out / "segmentation" / "proposals");
+    WriteRgb(out / "segmentation" / "marks.png", r.marks);
+    for (const auto& [id, m] : r.proposal_masks)
+      WriteMask(out / "segmentation" / "proposals" / fmt::format("obj_{}.png", id), m);
+  }
   WriteSceneFolder(r.scene, out);
   if (context_files) WriteContextFiles(r.scene, r.frame ? r.frame->rgb : cv::Mat(), out);
   if (r.conversation) WriteVlmConversation(*r.conversation, out);

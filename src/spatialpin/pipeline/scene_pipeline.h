@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -27,6 +28,10 @@ struct SceneResult {
   std::optional<Frame> frame;  // after perception; nullopt for a scene folder whose frame is gone
   Scene scene;
   std::optional<TwoStepResult> steps;  // the two-step segmentation, when a segmenter ran
+  // Objects found without boxes: the numbered outlines (what the VLM is shown
+  // to name them) and each one's mask by id; empty otherwise.
+  cv::Mat marks;
+  std::map<int, cv::Mat> proposal_masks;
   // The VLM conversation after the context stage, when --vlm: ask it with Ask().
   std::shared_ptr<VlmPipeline> conversation;
 };

@@ -148,6 +148,13 @@ class Report {
     const ReportStage* s = Stage("scene");
     if (!s || !fs::is_directory(s->dir / "segmentation")) return;
     const fs::path seg = s->dir / "segmentation";
+    if (fs::exists(seg / "marks.png")) {
+      h_ += "<h2>Objects found without boxes</h2><p>The regions standing on the support plane, numbered as the VLM "
+            "is shown them to name them (without a VLM they are object 0, 1, …).</p>";
+      Image(seg / "marks.png", "numbered regions", "main");
+      Prov("scene", "Objects found without boxes");
+    }
+    if (!fs::is_directory(seg / "occluded")) return;
     h_ += "<h2>Two-step segmentation</h2><p>Per object: the occluded mask (step 1), the image with the other "
           "objects inpainted away, and the occlusion-free mask (step 2).</p><table><tr><th>object</th>"
           "<th>occluded</th><th>others inpainted</th><th>occlusion-free</th></tr>";

@@ -1,6 +1,7 @@
 #include "spatialpin/scene/object_proposals.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
@@ -43,12 +44,29 @@ std::vector<ObjectProposal> ProposeObjects(const cv::Mat& bgr, const cv::Mat& de
     if (top < o.min_top_m || base > std::max(o.base_m, o.base_rel * depth)) continue;
     if (cv::norm(st.hi - st.lo) > o.max_extent_m * std::sqrt(2.0)) continue;
     ObjectProposal p;
-    p.mask = (s.labels == l);
-    cv::morphologyEx(p.mask, p.mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
-    p.box = cv::boundingRect(p.mask);
+    p.box = cv::boundingRect(s.labels == l);
     p.top_m = top;
     out.push_back(std::move(p));
   }
+  // Each region's box, grown by a margin, is segmented jointly with the
+  // others as if a user had drawn it: its edge then follows colour where the
+  // depth has holes or shadows, and a region split by a hole is rejoined.
+  std::vector<BoxPrompt> prompts;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const cv::Rect& b = out[i].box;
+    const int dx = int(std::lround(o.box_margin * b.width)), dy = int(std::lround(o.box_margin * b.height));
+    prompts.push_back({int(i), cv::Rect(b.x - dx, b.y - dy, b.width + 2 * dx, b.height + 2 * dy) &
+                                   cv::Rect(0, 0, bgr.cols, bgr.rows)});
+  }
+  const JointMasks joint = SegmentBoxesJointly(bgr, s, prompts, o.rgbd);
+  std::vector<ObjectProposal> segmented;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (!joint.errors[i].empty() || cv::countNonZero(joint.masks[i]) < min_area) continue;
+    out[i].mask = joint.masks[i];
+    out[i].box = prompts[i].box;
+    segmented.push_back(std::move(out[i]));
+  }
+  out = std::move(segmented);
   std::stable_sort(out.begin(), out.end(), [](const ObjectProposal& a, const ObjectProposal& b) {
     return a.box.x + a.box.width / 2 < b.box.x + b.box.width / 2;
   });
@@ -103,7 +121,6 @@ void AdoptProposals(Frame& frame, const std::vector<ObjectProposal>& proposals, 
       if (l.name == f.name) f.description = l.description;
     f.box = proposals[i].box;
     frame.objects.push_back(f);
-    frame.masks[f.id] = proposals[i].mask;
   }
 }
 

@@ -20,10 +20,11 @@ struct ProposalOptions {
   double base_m = 0.06;
   double base_rel = 0.03;
   double max_extent_m = 3.0;  // wider or taller is the room (a wall), not an object
+  double box_margin = 0.075;  // each side of a region's box, as a fraction of its size, before segmenting it
 };
 
 struct ObjectProposal {
-  cv::Rect box;
+  cv::Rect box;        // the region's box with a margin: the prompt its mask came from
   cv::Mat mask;        // CV_8U 0/255, the image's size
   double top_m = 0;    // highest point above the plane
 };
@@ -44,7 +45,9 @@ cv::Mat DrawNumberedMarks(const cv::Mat& bgr, const std::vector<cv::Mat>& masks)
 bool NeedsObjectProposals(const Frame& frame, bool has_detector);
 
 // The frame's objects become the proposals: id i, names[i] (else "object i"),
-// the description kept from a listed object of that name, box and mask.
+// the description kept from a listed object of that name, and the box. The
+// masks are left to the frame's segmenter (the same rgbd segmentation from
+// the same boxes by default, and with it the two-step occlusion-free masks).
 void AdoptProposals(Frame& frame, const std::vector<ObjectProposal>& proposals, const std::vector<std::string>& names);
 
 }  // namespace spatialpin

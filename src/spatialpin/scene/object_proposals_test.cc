@@ -29,7 +29,9 @@ TEST(ProposeObjects, FindsTheObjectsStandingOnThePlaneNotTheFlatClutter) {
   // Numbered left to right.
   EXPECT_GT(MaskIoU(p[0].mask, s.Mask(0)), 0.95);
   EXPECT_GT(MaskIoU(p[1].mask, s.Mask(1)), 0.95);
-  EXPECT_EQ(p[0].box, cv::boundingRect(p[0].mask));
+  // Its box has a margin around the mask, as a user's loose box would.
+  EXPECT_EQ(p[0].box | cv::boundingRect(p[0].mask), p[0].box);
+  EXPECT_GT(p[0].box.area(), cv::boundingRect(p[0].mask).area());
   EXPECT_NEAR(p[0].top_m, 0.16, 0.01);
 }
 
@@ -50,7 +52,7 @@ TEST(DrawNumberedMarks, OutlinesAndNumbersEachRegion) {
   for (int i : {0, 1}) EXPECT_GT(cv::countNonZero((changed > 0) & s.Mask(i)), 20) << i;
 }
 
-TEST(AdoptProposals, ObjectsGetIdsBoxesMasksAndNames) {
+TEST(AdoptProposals, ObjectsGetIdsBoxesAndNames) {
   const TabletopScene s = Scene();
   Frame f;
   f.rgb = s.bgr;
@@ -65,7 +67,7 @@ TEST(AdoptProposals, ObjectsGetIdsBoxesMasksAndNames) {
   EXPECT_EQ(f.objects[0].description, "a tall red box");
   EXPECT_EQ(f.objects[1].name, "object 1");
   EXPECT_TRUE(f.objects[1].box.has_value());
-  EXPECT_EQ(f.masks.size(), 2u);
+  EXPECT_TRUE(f.masks.empty());  // the segmenter makes them from the boxes
   EXPECT_FALSE(NeedsObjectProposals(f, false));
 }
 

@@ -232,6 +232,7 @@ std::string YcbvProposalTable(const fs::path& src) {
   frame.amodal_masks.clear();
   const std::vector<ObjectProposal> proposals = ProposeObjects(frame.rgb, frame.depth_m, *frame.camera);
   AdoptProposals(frame, proposals, {});
+  Perception(PerceptionOptions{}).Apply(frame);
   const Scene scene = Lift(frame, DepthLiftOptions::Completion::kSupported);
   std::string out = fmt::format("{} objects found. \n\n| object | nearest found centre | recalled (≤ 3 cm) |\n|---|---:|---|\n",
                                 proposals.size());
@@ -266,10 +267,8 @@ std::string SunrgbdTable(const fs::path& src) {
         for (FrameObject& o : frame.objects)
           for (const GtBox& g : f.boxes)
             if (g.id == o.id) o.box = ProjectedBox(g, *frame.camera);
-        PerceptionOptions p;
-        p.segmenter.spec = "rgbd";
-        Perception(p).Apply(frame);
       }
+      Perception(PerceptionOptions{}).Apply(frame);  // rgbd: depth and boxes, no masks
       const Scene scene = Lift(frame, DepthLiftOptions::Completion::kSupported);
       // Each annotated box's object: its own id, or the nearest unused found
       // object whose centre lies in the box.
