@@ -91,6 +91,53 @@ cv::Mat RefineEdge(const cv::Mat& bgr, const SupportAnalysis& s, const std::vect
   return out;
 }
 
+// A room's walls stand on the floor like furniture, and what stands against
+// them is depth-connected to them. A wall is a large vertical plane with
+// (next to) nothing behind it, as the room ends there; a dresser's front is
+// as large and as vertical, but the wall shows behind it.
+void RemoveWalls(SupportAnalysis& s, const RgbdOptions& o) {
+  const int stride = std::max(1, o.plane_stride_px);
+  std::vector<Eigen::Vector3d> candidates, all;
+  for (int v = 0; v < s.points.rows; v += stride)
+    for (int u = 0; u < s.points.cols; u += stride) {
+      const cv::Vec3f& q = s.points.at<cv::Vec3f>(v, u);
+      if (q[2] <= 0) continue;
+      all.emplace_back(q[0], q[1], q[2]);
+      if (s.foreground.at<uchar>(v, u)) candidates.push_back(all.back());
+    }
+  const double sin_vertical = std::sin(o.wall_max_tilt_rad);
+  for (int k = 0; k < o.max_walls; ++k) {
+    if (candidates.size() < std::max<std::size_t>(3, std::size_t(o.wall_min_fraction * all.size()))) return;
+    PlaneFitOptions fit = o.plane_fit;
+    fit.threshold_m = o.wall_band_m;
+    fit.orient_toward = Eigen::Vector3d::Zero();
+    fit.min_inlier_fraction = 0;
+    fit.seed = o.plane_fit.seed + 1 + k;
+    PlaneFit wall;
+    try {
+      wall = FitPlaneRansac(candidates, fit);
+    } catch (const Error&) {
+      return;  // nothing plane-like is left
+    }
+    if (wall.inliers.size() < o.wall_min_fraction * all.size()) return;
+    std::size_t behind = 0;
+    for (const Eigen::Vector3d& p : all) behind += wall.plane.SignedDistance(p) < -o.wall_behind_m;
+    const bool is_wall = std::abs(wall.plane.normal.dot(s.plane.normal)) <= sin_vertical &&
+                         behind <= o.wall_max_behind_fraction * all.size();
+    std::vector<Eigen::Vector3d> rest;
+    for (const Eigen::Vector3d& p : candidates)
+      if (std::abs(wall.plane.SignedDistance(p)) > o.wall_band_m) rest.push_back(p);
+    candidates = std::move(rest);
+    if (!is_wall) continue;  // a bed's top, a dresser's front: the search goes on below it
+    for (int v = 0; v < s.points.rows; ++v)
+      for (int u = 0; u < s.points.cols; ++u) {
+        const cv::Vec3f& q = s.points.at<cv::Vec3f>(v, u);
+        if (s.foreground.at<uchar>(v, u) && std::abs(wall.plane.SignedDistance({q[0], q[1], q[2]})) <= o.wall_band_m)
+          s.foreground.at<uchar>(v, u) = 0;
+      }
+  }
+}
+
 }  // namespace
 
 SupportAnalysis AnalyzeSupport(const cv::Mat& depth_m, const PinholeCamera& camera, const std::optional<Plane>& plane,
@@ -141,6 +188,7 @@ SupportAnalysis AnalyzeSupport(const cv::Mat& depth_m, const PinholeCamera& came
       if (ht < o.flat_height_m && faces_up(u, v)) continue;
       s.foreground.at<uchar>(v, u) = 255;
     }
+  RemoveWalls(s, o);
   // Depth-connected components of the foreground (4-neighbourhood).
   s.labels = cv::Mat::zeros(h, w, CV_32S);
   std::vector<cv::Point> members;

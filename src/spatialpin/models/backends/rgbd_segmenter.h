@@ -38,6 +38,15 @@ struct RgbdOptions {
   // pixels on Kinect-class sensors) is surely the object; colour may move
   // the rest of its edge.
   int sure_core_px = 3;
+  // Walls: up to max_walls planes within wall_max_tilt_rad of vertical, each
+  // holding wall_min_fraction of the frame's points within wall_band_m, with
+  // at most wall_max_behind_fraction of them over wall_behind_m behind it.
+  int max_walls = 6;
+  double wall_max_tilt_rad = 0.26;
+  double wall_min_fraction = 0.05;
+  double wall_band_m = 0.04;
+  double wall_behind_m = 0.15;
+  double wall_max_behind_fraction = 0.05;
   PlaneFitOptions plane_fit;   // for the support plane when none is given
   int plane_stride_px = 4;
 };

@@ -122,5 +122,23 @@ TEST(GrabCutSegmenter, SeededFromDepthWhenThereIsDepth) {
   }
 }
 
+// A room's wall behind the table: it stands on the support plane like an
+// object, but nothing lies behind it. A box pushed against it stays an
+// object of its own; a cabinet in front of the wall (as large and as
+// vertical a face, with the wall showing behind it) stays too.
+TEST(AnalyzeSupport, AWallIsBackgroundButAFrontWithTheWallBehindIsNot) {
+  TabletopScene s;
+  s.items.push_back({{0.0, 0.60, 0.75}, {4.0, 0.02, 1.5}, cv::Scalar(200, 200, 200)});   // 0 wall
+  s.items.push_back({{-0.20, 0.54, 0.10}, {0.10, 0.10, 0.20}, cv::Scalar(30, 30, 200)});  // 1 box against it
+  s.items.push_back({{0.25, 0.35, 0.25}, {0.40, 0.20, 0.50}, cv::Scalar(40, 120, 160)});  // 2 cabinet
+  s.Render();
+  const SupportAnalysis a = AnalyzeSupport(s.depth_m, s.camera, std::nullopt, {});
+  const cv::Mat wall = s.ids == 0, box = s.ids == 1, cabinet = s.ids == 2;
+  ASSERT_GT(cv::countNonZero(wall), int(0.15 * s.ids.total()));  // the upper part of the image
+  EXPECT_LT(cv::countNonZero(a.foreground & wall), 0.02 * cv::countNonZero(wall));
+  EXPECT_GT(cv::countNonZero(a.foreground & box), 0.8 * cv::countNonZero(box));
+  EXPECT_GT(cv::countNonZero(a.foreground & cabinet), 0.9 * cv::countNonZero(cabinet));
+}
+
 }  // namespace
 }  // namespace spatialpin
