@@ -83,9 +83,15 @@ void CheckInput(const TwoStepInput& input) {
 
 cv::Mat PlaneFillDepth(const cv::Mat& depth_m, const cv::Mat& mask, const PinholeCamera& camera, const Plane& plane) {
   cv::Mat out = depth_m.clone();
+  // A ray near the horizon meets the plane kilometres away: no table lies
+  // behind a removed object beyond the farthest point the sensor measured.
+  double farthest = 0;
+  cv::minMaxLoc(depth_m, nullptr, &farthest);
   for (int v = 0; v < out.rows; ++v) {
     for (int u = 0; u < out.cols; ++u) {
-      if (mask.at<uchar>(v, u)) out.at<float>(v, u) = PlaneDepth(camera, plane, u, v);
+      if (!mask.at<uchar>(v, u)) continue;
+      const float z = PlaneDepth(camera, plane, u, v);
+      out.at<float>(v, u) = z <= farthest ? z : 0.0f;
     }
   }
   return out;
