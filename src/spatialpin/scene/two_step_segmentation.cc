@@ -1,6 +1,7 @@
 #include "spatialpin/scene/two_step_segmentation.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -83,15 +84,9 @@ void CheckInput(const TwoStepInput& input) {
 
 cv::Mat PlaneFillDepth(const cv::Mat& depth_m, const cv::Mat& mask, const PinholeCamera& camera, const Plane& plane) {
   cv::Mat out = depth_m.clone();
-  // A ray near the horizon meets the plane kilometres away: no table lies
-  // behind a removed object beyond the farthest point the sensor measured.
-  double farthest = 0;
-  cv::minMaxLoc(depth_m, nullptr, &farthest);
   for (int v = 0; v < out.rows; ++v) {
     for (int u = 0; u < out.cols; ++u) {
-      if (!mask.at<uchar>(v, u)) continue;
-      const float z = PlaneDepth(camera, plane, u, v);
-      out.at<float>(v, u) = z <= farthest ? z : 0.0f;
+      if (mask.at<uchar>(v, u)) out.at<float>(v, u) = PlaneDepth(camera, plane, u, v);
     }
   }
   return out;
@@ -228,6 +223,20 @@ TwoStepResult SegmentOcclusionFree(const TwoStepInput& input, const Segmenter& s
   return result;
 }
 
+namespace {
+
+// Millimetre PNGs for viewing. The filled floor is where a ray meets the
+// support plane, kilometres away near the horizon: beyond the 16-bit range
+// (65.535 m) it is written as no depth rather than failing the scene.
+void WriteViewDepth(const std::filesystem::path& path, const cv::Mat& depth_m) {
+  constexpr double kScaleM = 0.001;
+  cv::Mat in_range = depth_m.clone();
+  in_range.setTo(0.0f, depth_m > float(std::numeric_limits<uint16_t>::max() * kScaleM));
+  WriteDepthPng16(path, in_range, kScaleM);
+}
+
+}  // namespace
+
 void WriteTwoStepOutputs(const TwoStepResult& result, const std::filesystem::path& dir) {
   for (const char* sub : {"occluded", "inpaint_masks", "inpainted", "inpainted_depth", "occlusion_free"}) {
     std::filesystem::create_directories(dir / sub);
@@ -237,13 +246,13 @@ void WriteTwoStepOutputs(const TwoStepResult& result, const std::filesystem::pat
     WriteMask(dir / "occluded" / name, s.occluded_mask);
     WriteMask(dir / "inpaint_masks" / name, s.inpaint_mask);
     WriteRgb(dir / "inpainted" / name, s.inpainted_bgr);
-    if (!s.inpainted_depth_m.empty()) WriteDepthPng16(dir / "inpainted_depth" / name, s.inpainted_depth_m, 0.001);
+    if (!s.inpainted_depth_m.empty()) WriteViewDepth(dir / "inpainted_depth" / name, s.inpainted_depth_m);
     WriteMask(dir / "occlusion_free" / name, s.occlusion_free_mask);
   }
   WriteMask(dir / "background_mask.png", result.background_mask);
   WriteRgb(dir / "background.png", result.background_bgr);
   if (!result.background_depth_m.empty()) {
-    WriteDepthPng16(dir / "background_depth.png", result.background_depth_m, 0.001);
+    WriteViewDepth(dir / "background_depth.png", result.background_depth_m);
   }
 }
 

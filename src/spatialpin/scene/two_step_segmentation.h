@@ -62,9 +62,8 @@ struct TwoStepResult {
 // Depth inpainting. The classical inpainters are image-only, so depth is
 // filled geometrically:
 //  - PlaneFillDepth: each masked pixel takes the depth where its ray meets
-//    the support plane (0 when the ray misses it, or meets it beyond the
-//    farthest depth of the frame) — what lies behind removed objects is the
-//    table. Used for the background depth.
+//    the support plane (0 when the ray misses it) — what lies behind removed
+//    objects is the table. Used for the background depth.
 //  - ContinueObjectDepth: in the region an object's occluders covered, the
 //    object's silhouette is continued (its 0/1 indicator inpainted by
 //    Navier–Stokes, > 0.5 inside, and within the convex hull of its visible

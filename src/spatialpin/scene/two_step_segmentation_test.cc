@@ -95,22 +95,25 @@ TEST(TwoStepSegmentation, BadInputThrows) {
   EXPECT_THROW(SegmentOcclusionFree(in, BoxDepthSegmenter(), OpenCvInpainter()), Error);
 }
 
-// A camera looking level over a floor 1.2 m below: the rows just under the
-// horizon meet the floor kilometres away. Behind a removed object there is
-// no floor beyond the farthest depth the frame measured (here 6 m): those
-// pixels get no depth rather than one no 16-bit depth file can hold.
-TEST(PlaneFillDepth, NoFloorBeyondTheFarthestMeasuredDepth) {
-  const PinholeCamera camera = PinholeCamera::FromVerticalFov(1.0, 64, 48);
-  const Plane floor{{0, -1, 0}, 1.2};  // y down in the camera: the floor is y = 1.2
-  cv::Mat depth(48, 64, CV_32F, cv::Scalar(6.0f));
-  const cv::Mat mask(48, 64, CV_8U, cv::Scalar(255));
-  const cv::Mat filled = PlaneFillDepth(depth, mask, camera, floor);
-  const int horizon = int(std::lround(camera.cy));
-  EXPECT_EQ(filled.at<float>(horizon + 1, 32), 0.0f);  // meets the floor ~100 m away
-  EXPECT_EQ(filled.at<float>(0, 32), 0.0f);            // above the horizon: never meets it
-  const float near = filled.at<float>(47, 32);          // the bottom row meets it within 6 m
-  EXPECT_GT(near, 0.0f);
-  EXPECT_LE(near, 6.0f);
+// Near the horizon the filled floor lies kilometres away (SUN RGB-D frame 1:
+// 52,670 m behind a bed): the view PNG gets no depth there, and the scene
+// is not lost to a 16-bit range error.
+TEST(TwoStepSegmentation, WritesAFarFloorAsNoDepth) {
+  const FrontoScene s;
+  TwoStepResult r = SegmentOcclusionFree(InputOf(s), BoxDepthSegmenter(), OpenCvInpainter());
+  r.objects[0].inpainted_depth_m.at<float>(0, 0) = 52670.0f;
+  r.background_depth_m.at<float>(0, 0) = 52670.0f;
+  const auto dir = std::filesystem::temp_directory_path() / "spatialpin_two_step_far_test";
+  std::filesystem::remove_all(dir);
+  WriteTwoStepOutputs(r, dir);
+  const std::pair<const char*, cv::Mat> written[] = {{"inpainted_depth/obj_0.png", r.objects[0].inpainted_depth_m},
+                                                     {"background_depth.png", r.background_depth_m}};
+  for (const auto& [f, source] : written) {
+    const cv::Mat d = ReadDepthPng16(dir / f, 0.001);
+    EXPECT_EQ(d.at<float>(0, 0), 0.0f) << f;
+    EXPECT_NEAR(d.at<float>(d.rows / 2, d.cols / 2), source.at<float>(d.rows / 2, d.cols / 2), 0.001) << f;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
