@@ -146,6 +146,7 @@ SupportAnalysis AnalyzeSupport(const cv::Mat& depth_m, const PinholeCamera& came
     throw Error(fmt::format("rgbd: depth must be CV_32F of the camera's {}x{} size", camera.width, camera.height));
   }
   SupportAnalysis s;
+  s.fx_px = camera.fx;
   s.plane = (plane ? *plane : FitSupportPlane(depth_m, camera, exclude, o.plane_fit, o.plane_stride_px))
                 .OrientedToward(Eigen::Vector3d::Zero());
   const int w = depth_m.cols, h = depth_m.rows;
@@ -312,9 +313,12 @@ JointMasks SegmentBoxesJointly(const cv::Mat& bgr, const SupportAnalysis& s, con
     std::vector<int> chosen{primary->label};
     cv::Rect bounds = primary->bounds;
     const float near = primary->Quantile(0.02), far = primary->Quantile(0.98);
-    const double tol = StepTolerance(o, primary->Quantile(0.5));
-    // Pieces of the same object cut apart by a thin occluder or a depth hole:
-    // at its depth, inside the boxes, and filling its box better.
+    // Pieces of the same object cut apart by a thin occluder or a depth hole
+    // (a bed's footboard, mattress and headboard): inside the boxes, filling
+    // its box better, and no further in depth from the first piece than half
+    // the box is wide at that depth (an object is about as deep as wide).
+    const double width_m = s.fx_px > 0 ? b.width * primary->Quantile(0.5) / s.fx_px : 0.0;
+    const double tol = std::max(StepTolerance(o, primary->Quantile(0.5)), o.piece_depth_per_width * width_m);
     std::vector<const Part*> rest;
     for (const auto& [l, p] : parts)
       if (l != primary->label) rest.push_back(&p);

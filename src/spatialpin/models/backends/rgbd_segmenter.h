@@ -29,6 +29,9 @@ struct RgbdOptions {
   // when contested pixels are shared out (objects differ in colour).
   double colour_step_m = 0.02;
   int min_component_px = 30;   // smaller depth islands are noise
+  // A box's further pieces may lie this many box widths (in metres at the
+  // first piece's depth) in front of or behind the first piece.
+  double piece_depth_per_width = 0.5;
   double coincide_iou = 0.9;   // boxes overlapping this much cannot be told apart
   int close_radius_px = 2;     // closing of each mask (depth holes at edges)
   // Within this many pixels of the depth mask's edge, colour (GrabCut)
@@ -59,6 +62,7 @@ struct SupportAnalysis {
   cv::Mat foreground;   // CV_8U 255: stands above the plane and is not flat clutter
   cv::Mat labels;       // CV_32S depth-connected components of the foreground, 1..n (0 none)
   int components = 0;
+  double fx_px = 0;     // the camera's focal length: a box's width in metres at a depth
 };
 
 // Back-projects the depth, fits the support plane when `plane` is absent

@@ -140,5 +140,21 @@ TEST(AnalyzeSupport, AWallIsBackgroundButAFrontWithTheWallBehindIsNot) {
   EXPECT_GT(cv::countNonZero(a.foreground & cabinet), 0.9 * cv::countNonZero(cabinet));
 }
 
+// One object in two pieces at different depths, like a bed's footboard and
+// headboard with the mattress too low to join them: the box takes both, as
+// the second piece lies within half the box's width behind the first.
+TEST(RgbdSegmenter, APieceBehindTheFirstWithinTheBoxIsTheSameObject) {
+  TabletopScene s;
+  s.items.push_back({{0.0, 0.00, 0.05}, {0.50, 0.02, 0.10}, cv::Scalar(30, 60, 120)});  // 0 footboard
+  s.items.push_back({{0.0, 0.20, 0.15}, {0.50, 0.02, 0.30}, cv::Scalar(30, 60, 120)});  // 1 headboard
+  s.Render();
+  const cv::Rect box = cv::boundingRect((s.ids == 0) | (s.ids == 1));
+  const SupportAnalysis a = AnalyzeSupport(s.depth_m, s.camera, std::nullopt, {box});
+  const JointMasks j = SegmentBoxesJointly(s.bgr, a, {{0, box}});
+  ASSERT_EQ(j.errors[0], "");
+  for (int piece : {0, 1})
+    EXPECT_GT(cv::countNonZero(j.masks[0] & (s.ids == piece)), 0.8 * cv::countNonZero(s.ids == piece)) << piece;
+}
+
 }  // namespace
 }  // namespace spatialpin
