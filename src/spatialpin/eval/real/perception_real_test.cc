@@ -39,17 +39,44 @@ TEST(PerceptionReal, RgbdSegmentsTheYcbvObjectsFromLooseBoxes) {
   // The cracker box's rendered visible truth: its exact model's silhouette
   // minus the mustard bottle in front of it.
   const cv::Mat cracker = f.amodal_masks.at(2) & ~f.amodal_masks.at(5);
-  EXPECT_GT(MaskIoU(j.masks[0], cracker), 0.83);
+  EXPECT_GT(MaskIoU(j.masks[0], cracker), 0.89);
   EXPECT_GT(MaskIoU(j.masks[1], f.masks.at(5)), 0.82);
   EXPECT_EQ(cv::countNonZero(j.masks[0] & j.masks[1]), 0);
 }
 
-TEST(PerceptionReal, ProposalsFindTheMustardBottleWithoutBoxes) {
+TEST(PerceptionReal, ProposalsFindBothAnnotatedObjectsWithoutBoxes) {
   if (!fs::exists(Ycbv())) GTEST_SKIP() << Ycbv() << " is absent (../shared is not part of a user's clone)";
   const std::string table = real::YcbvProposalTable(Ycbv());
-  const std::size_t row = table.find("| mustard bottle |");
+  for (const char* object : {"| cracker box |", "| mustard bottle |"}) {
+    const std::size_t row = table.find(object);
+    ASSERT_NE(row, std::string::npos) << table;
+    EXPECT_THAT(table.substr(row, table.find('\n', row) - row), HasSubstr("| yes |")) << table;
+  }
+}
+
+// The size median (the row's last cell) of depth-lift from rgbd masks on
+// loose boxes with the default completion.
+TEST(PerceptionReal, DepthLiftFromLooseBoxesMeasuresSizesWithin10Percent) {
+  if (!fs::exists(Ycbv())) GTEST_SKIP() << Ycbv() << " is absent (../shared is not part of a user's clone)";
+  const std::string table = real::YcbvLiftTable(Ycbv());
+  const std::size_t row = table.find("| rgbd, loose (+15 %) | supported |");
   ASSERT_NE(row, std::string::npos) << table;
-  EXPECT_THAT(table.substr(row, table.find('\n', row) - row), HasSubstr("| yes |")) << table;
+  const std::string line = table.substr(row, table.find('\n', row) - row);
+  const std::size_t last = line.rfind('|', line.size() - 2);
+  EXPECT_LT(std::stod(line.substr(last + 1)), 9.0) << table;
+}
+
+// SUN RGB-D from the 3D boxes' projections: the share of sizes and
+// distances within [0.75x, 1.33x] (the row's last cell).
+TEST(PerceptionReal, SunrgbdSizesAndDistancesFromBoxes) {
+  const fs::path sun = Ycbv().parent_path() / "sunrgbd-4frames";
+  if (!fs::exists(sun)) GTEST_SKIP() << sun << " is absent (../shared is not part of a user's clone)";
+  const std::string table = real::SunrgbdTable(sun);
+  const std::size_t row = table.find("| 3D-box projections, rgbd |");
+  ASSERT_NE(row, std::string::npos) << table;
+  const std::string line = table.substr(row, table.find('\n', row) - row);
+  const std::size_t last = line.rfind('|', line.size() - 2);
+  EXPECT_GT(std::stod(line.substr(last + 1)), 60.0) << table;
 }
 
 }  // namespace
