@@ -45,6 +45,7 @@ void RegisterServeCommand(CLI::App& app) {
     double max_request_mb = 32;
     size_t max_scenes = 64;
     int threads = 8, read_timeout_s = 20, write_timeout_s = 20, shutdown_timeout_s = 30;
+    double request_timeout_s = 60;
     bool quiet = false;
     SceneFlags scene;
   };
@@ -74,6 +75,10 @@ void RegisterServeCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--read-timeout", a->read_timeout_s, "Seconds a socket read may take")->capture_default_str();
   cmd->add_option("--write-timeout", a->write_timeout_s, "Seconds a socket write may take")->capture_default_str();
+  cmd->add_option("--request-timeout", a->request_timeout_s,
+                  "Seconds a whole request may take to arrive, and its reply to be taken (computing not counted)")
+      ->check(CLI::Range(0.001, 86400.0))
+      ->capture_default_str();
   cmd->add_option("--shutdown-timeout", a->shutdown_timeout_s,
                   "Seconds requests in flight may take after SIGINT/SIGTERM before the process exits anyway")
       ->check(CLI::Range(0, 3600))
@@ -85,6 +90,7 @@ void RegisterServeCommand(CLI::App& app) {
     options.max_request_bytes = static_cast<size_t>(a->max_request_mb * 1024 * 1024);
     options.read_timeout_s = a->read_timeout_s;
     options.write_timeout_s = a->write_timeout_s;
+    options.request_timeout_s = a->request_timeout_s;
     options.threads = a->threads;
     options.max_scenes = a->max_scenes;
     options.pipeline = &pipeline;

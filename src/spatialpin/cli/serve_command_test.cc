@@ -8,10 +8,12 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 
 #include "spatialpin/cli/cli_run_test.h"
 #include "spatialpin/models/backends/fake_openai_server_test.h"  // last: httplib
@@ -136,6 +138,36 @@ TEST_F(ServeCli, SceneRunsTheConfiguredPipelineWithItsVlm) {
   EXPECT_EQ(bad.ReadLine(10000), "");
   EXPECT_EQ(bad.Wait(), 1);
   EXPECT_THAT(ReadFileBytes(dir_ / "bad.err"), HasSubstr("telepathy"));
+}
+
+// SIGTERM while a /v1/scene waits on a VLM that takes a minute to answer:
+// the process exits when --shutdown-timeout runs out, saying why.
+TEST_F(ServeCli, ARequestInFlightCannotOutliveTheShutdownTimeout) {
+  ASSERT_EQ(RunCli("synth --scenes 1 --seed 8 --width 160 --height 120 --max-objects 2 --threads 1 -o " +
+                       Quote(dir_ / "synth"),
+                   dir_)
+                .code,
+            0);
+  FakeOpenAiServer vlm({{200, CompletionBody("Object 0: name=thing"), "", 60000}});
+  CliProcess server({"serve", "--port", "0", "--quiet", "--icosphere-level", "1", "--vlm", "--vlm-model", "test-model",
+                     "--vlm-base-url", vlm.BaseUrl(), "--vlm-timeout", "120", "--shutdown-timeout", "1"},
+                    dir_ / "serve.err");
+  const int port = PortOf(server);
+  ASSERT_GT(port, 0) << ReadFileBytes(dir_ / "serve.err");
+  std::thread request([&] {
+    httplib::Client client("127.0.0.1", port);
+    client.set_read_timeout(120, 0);
+    client.Post("/v1/scene", PartsOf(dir_ / "synth" / "scene_0000", false));  // cut off when the server exits
+  });
+  for (int i = 0; i < 1200 && vlm.received().empty(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_EQ(vlm.received().size(), 1u) << "the request never reached the VLM: " << ReadFileBytes(dir_ / "serve.err");
+  const auto start = std::chrono::steady_clock::now();
+  server.Signal(SIGTERM);
+  EXPECT_EQ(server.Wait(), 1);
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  request.join();
+  EXPECT_LT(waited, 30.0);  // ~1 s; a wide margin for a loaded machine, far below the VLM's 60 s
+  EXPECT_THAT(ReadFileBytes(dir_ / "serve.err"), HasSubstr("requests still running 1 s after the stop signal; exiting"));
 }
 
 TEST_F(ServeCli, APortInUseIsOneErrorLine) {

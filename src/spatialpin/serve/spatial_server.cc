@@ -1,7 +1,6 @@
 #include "spatialpin/serve/spatial_server.h"
 
 #include <fmt/format.h>
-#include <httplib.h>  // last: after OpenCV and Eigen
 
 #include <atomic>
 #include <algorithm>
@@ -24,6 +23,7 @@
 #include "spatialpin/util/json_file.h"
 #include "spatialpin/scene/scene_json.h"
 #include "spatialpin/util/error.h"
+#include "spatialpin/serve/deadline_http_server.h"  // last: httplib, after OpenCV and Eigen
 
 namespace spatialpin::serve {
 namespace {
@@ -72,16 +72,17 @@ std::vector<std::string> Questions(const JsonAt& body) {
 
 // The status of a response httplib made itself (no route, body too large,
 // broken multipart) as its one error body.
-std::pair<std::string, std::string> DefaultError(const httplib::Request& req, int status, size_t max_bytes) {
+std::pair<std::string, std::string> DefaultError(const httplib::Request& req, int status, const ServerOptions& o) {
   switch (status) {
     case 404:
       return {"not_found", fmt::format("no endpoint {} {}", req.method, req.path)};
     case 413:
-      return {"too_large", fmt::format("the request is over the server's limit of {} bytes", max_bytes)};
+      return {"too_large", fmt::format("the request is over the server's limit of {} bytes", o.max_request_bytes)};
     case 400:
       return {"malformed_request", "the request could not be read (bad HTTP, multipart or header)"};
     case 408:
-      return {"timeout", "the request was not received in time"};
+      return {"timeout", fmt::format("the request did not arrive within the server's request timeout of {} s",
+                                     o.request_timeout_s)};
     default:
       return {"http_" + std::to_string(status), fmt::format("HTTP status {}", status)};
   }
@@ -102,8 +103,8 @@ bool HasMesh(const SceneObject& o) { return o.ok && !o.mesh_world.vertices.empty
 constexpr const char* kIdPattern = "([0-9a-f]{32})";
 
 // Connections beyond the request workers: a slow or idle client (slow loris)
-// holds a pool thread while httplib reads its request, so /healthz and other
-// clients get these spare threads while the workers compute.
+// holds a pool thread while its request is read (until the request timeout),
+// so /healthz and other clients get these spare threads while the workers compute.
 constexpr int kSpareConnectionThreads = 32;
 
 }  // namespace
@@ -293,6 +294,7 @@ struct SpatialServer::Impl {
     }
     http.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
       if (!res.body.empty()) return;
+      if (res.status == 400 && DeadlineHttpServer::RequestTimedOut()) res.status = 408;  // httplib says 400
       // TRACE, OPTIONS, DELETE /v1/scene/ID, ...: no route takes them, whatever the path.
       if (!req.method.empty() && req.method != "GET" && req.method != "POST" && req.method != "HEAD" &&
           (res.status == 400 || res.status == 404)) {
@@ -300,7 +302,7 @@ struct SpatialServer::Impl {
         Reply(res, 405, ErrorBody("method_not_allowed", fmt::format("{} is not served: use GET or POST", req.method)));
         return;
       }
-      const auto [code, message] = DefaultError(req, res.status, options.max_request_bytes);
+      const auto [code, message] = DefaultError(req, res.status, options);
       Reply(res, res.status, ErrorBody(code, message));
     });
     if (options.access_log)
@@ -312,17 +314,20 @@ struct SpatialServer::Impl {
   ServerOptions options;
   SceneStore store;
   std::counting_semaphore<> workers;
-  httplib::Server http;
+  DeadlineHttpServer http;
   std::atomic<bool> stop_requested{false}, listen_started{false}, listen_done{false};
 };
 
 SpatialServer::SpatialServer(ServerOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
   const ServerOptions& o = impl_->options;
   if (o.threads < 1) throw Error(fmt::format("serve: --threads {} must be at least 1", o.threads));
+  if (!(o.request_timeout_s >= 0.001 && o.request_timeout_s <= 86400))  // also NaN
+    throw Error(fmt::format("serve: --request-timeout {} must be between 0.001 and 86400 seconds", o.request_timeout_s));
   if (!o.pipeline) throw Error("serve: no scene pipeline given");
   impl_->http.set_payload_max_length(o.max_request_bytes);
   impl_->http.set_read_timeout(o.read_timeout_s, 0);
   impl_->http.set_write_timeout(o.write_timeout_s, 0);
+  impl_->http.set_request_timeout(std::chrono::milliseconds(static_cast<int64_t>(o.request_timeout_s * 1000)));
   const int threads = o.threads;
   impl_->http.new_task_queue = [threads] { return new httplib::ThreadPool(threads + kSpareConnectionThreads); };
   impl_->Routes();

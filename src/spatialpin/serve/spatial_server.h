@@ -15,6 +15,10 @@ struct ServerOptions {
   size_t max_request_bytes = 32u << 20;  // larger bodies get 413
   int read_timeout_s = 20;               // per socket read / write
   int write_timeout_s = 20;
+  // A request must arrive whole within this of its first byte, and its reply
+  // be taken within this of the reply's first byte (a client trickling bytes
+  // cannot hold a connection thread longer); computing is not counted.
+  double request_timeout_s = 60;
   int threads = 8;         // requests served at once
   size_t max_scenes = 64;  // the scene store's capacity (least recently used dropped)
   // Turns a request's frame (its parts, written out) into its scene, with
@@ -43,7 +47,8 @@ struct ServerOptions {
 // JSON, multipart or parts; 404 unknown path or scene id; 405 wrong method;
 // 413 body over the limit; 422 a frame or plan that cannot be reconstructed
 // or planned; 500 an internal error. Requests share nothing but the store.
-// Throws spatialpin::Error for threads < 1 or no pipeline.
+// Throws spatialpin::Error for threads < 1, a request timeout outside
+// [0.001, 86400] s, or no pipeline.
 class SpatialServer {
  public:
   explicit SpatialServer(ServerOptions options = {});

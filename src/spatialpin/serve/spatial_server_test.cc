@@ -144,6 +144,54 @@ TEST_F(Server, SlowClientsDoNotKeepHealthzFromAnswering) {
   for (const int fd : slow) ::close(fd);
 }
 
+// More slow-loris clients than the server has connection threads, each
+// trickling a header byte every 200 ms (so the 20 s read timeout never ends
+// them): the request timeout does, and /healthz answers. Without it they
+// would hold every thread for as long as they trickle (here until the end).
+TEST_F(Server, TricklingClientsAreCutAtTheRequestTimeout) {
+  ServerOptions o;
+  o.threads = 1;  // 33 connection threads with the spare ones
+  o.request_timeout_s = 1;
+  Start(o);
+  std::vector<int> slow;
+  for (int i = 0; i < 40; ++i) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(port_));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    const std::string line = "POST /v1/ask HTTP/1.1\r\nX-Slow: ";
+    ASSERT_EQ(::send(fd, line.data(), line.size(), 0), static_cast<ssize_t>(line.size()));
+    slow.push_back(fd);
+  }
+  std::atomic<bool> done{false};
+  std::thread trickle([&] {
+    for (int round = 0; round < 600 && !done; ++round) {  // 120 s at most
+      for (const int fd : slow) ::send(fd, "a", 1, MSG_NOSIGNAL | MSG_DONTWAIT);  // closed ones just fail
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+  });
+  const auto start = std::chrono::steady_clock::now();
+  auto c = Client();
+  const auto r = c.Get("/healthz");
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  done = true;
+  trickle.join();
+  ASSERT_TRUE(r) << httplib::to_string(r.error());
+  EXPECT_EQ(r->status, 200);
+  EXPECT_LT(waited, 30.0);  // ~1-2 s; a wide margin for a loaded machine, far below the trickle's 120 s
+  // Each slow client got a 408 naming the timeout, and its connection closed.
+  const timeval wait_at_most{30, 0};  // a server that never closed it fails here instead of hanging
+  ::setsockopt(slow[0], SOL_SOCKET, SO_RCVTIMEO, &wait_at_most, sizeof wait_at_most);
+  std::string reply;
+  char buffer[4096];
+  for (ssize_t n; (n = ::recv(slow[0], buffer, sizeof buffer, 0)) > 0;) reply.append(buffer, static_cast<size_t>(n));
+  EXPECT_THAT(reply, HasSubstr("HTTP/1.1 408"));
+  EXPECT_THAT(reply, HasSubstr("request timeout of 1 s"));
+  for (const int fd : slow) ::close(fd);
+}
+
 TEST_F(Server, SceneThenAskThenPlanMatchTheLibrary) {
   Start();
   auto c = Client();
