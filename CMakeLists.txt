@@ -18,6 +18,10 @@ if(SPATIALPIN_SANITIZE OR SPATIALPIN_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The sanitized suite of `make test` (CMAKE_BUILD_TYPE=Sanitize): -O1 keeps
+# ASan's slowdown small and compiles fast; -g1 (line tables only) gives
+# reports with file:line at a fraction of -g's compile time.
+set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g1 -DNDEBUG")
 if(SPATIALPIN_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "SPATIALPIN_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
@@ -131,6 +135,16 @@ elseif(SPATIALPIN_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 
+# The part of the suite `make test` also runs under ASan + UBSan (target
+# sanitized_suite, tests labelled "sanitized"; README "Hardening"): the
+# folders' tests and the fuzz corpus replays (fuzz/CMakeLists.txt) that fit
+# CI's time beside the normal suite. `make sanitize` runs all of it.
+set(SP_SANITIZED_DOMAINS util geometry image mesh render)
+set(SP_SANITIZED_REPLAYS mesh)
+if(SPATIALPIN_BUILD_TESTS)
+  add_custom_target(sanitized_suite)
+endif()
+
 if(SPATIALPIN_BUILD_TESTS)
   include(GoogleTest)
   foreach(domain IN LISTS SP_DOMAINS ITEMS cli)
@@ -153,10 +167,15 @@ if(SPATIALPIN_BUILD_TESTS)
       if(domain STREQUAL "cli")
         add_dependencies(cli_test spatialpin_cli)
       endif()
+      set(label)  # one label at most: gtest_discover_tests splits a list of them
+      if(domain IN_LIST SP_SANITIZED_DOMAINS)
+        set(label LABELS sanitized)
+        add_dependencies(sanitized_suite ${domain}_test)
+      endif()
       gtest_discover_tests(${domain}_test
         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
         DISCOVERY_TIMEOUT 60
-        PROPERTIES TIMEOUT 600)
+        PROPERTIES TIMEOUT 600 ${label})
     endif()
   endforeach()
 endif()

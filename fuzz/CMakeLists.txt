@@ -2,7 +2,8 @@
 # LLVMFuzzerTestOneInput. With SPATIALPIN_FUZZ it becomes <name>_fuzz, a
 # libFuzzer binary (run by scripts/run_fuzz.sh, `make fuzz`); in a test build
 # it becomes <name>_replay, which the ctest fuzz_replay_<name> runs on
-# fuzz/corpus/<name>/ so that CI replays every committed input.
+# fuzz/corpus/<name>/ so that CI replays every committed input (those in
+# SP_SANITIZED_REPLAYS also under ASan + UBSan: label "sanitized").
 set(SP_FUZZ_TARGETS "" CACHE INTERNAL "")
 function(sp_fuzz_target name)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
@@ -19,7 +20,11 @@ function(sp_fuzz_target name)
     target_include_directories(${name}_replay PRIVATE ${PROJECT_SOURCE_DIR})
     target_link_libraries(${name}_replay PRIVATE ${ARG_DEPS})
     add_test(NAME fuzz_replay_${name} COMMAND ${name}_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
-    set_tests_properties(fuzz_replay_${name} PROPERTIES TIMEOUT 300)
+    set_tests_properties(fuzz_replay_${name} PROPERTIES TIMEOUT 300 LABELS fuzz_replay)
+    if(name IN_LIST SP_SANITIZED_REPLAYS)
+      set_property(TEST fuzz_replay_${name} APPEND PROPERTY LABELS sanitized)
+      add_dependencies(sanitized_suite ${name}_replay)
+    endif()
   endif()
 endfunction()
 
