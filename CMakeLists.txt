@@ -140,7 +140,7 @@ endif()
 # folders' tests and the fuzz corpus replays (fuzz/CMakeLists.txt) that fit
 # CI's time beside the normal suite. `make sanitize` runs all of it.
 set(SP_SANITIZED_DOMAINS util geometry image mesh render)
-set(SP_SANITIZED_REPLAYS mesh)
+set(SP_SANITIZED_REPLAYS mesh ply)
 if(SPATIALPIN_BUILD_TESTS)
   add_custom_target(sanitized_suite)
 endif()
