@@ -294,6 +294,9 @@ TriangleMesh ParsePly(std::string_view bytes, const std::string& what) {
   std::array<double, kNumRoles> values{};
   std::vector<int> corners;
   for (const Element& e : header.elements) {
+    // Records of no property hold no bytes: there is nothing to read, and
+    // counting a declared 10^13 of them one by one hangs (found by fuzz/ply).
+    if (e.properties.empty()) continue;
     const std::vector<Role> roles = Roles(e);
     for (uint64_t i = 0; i < e.count; ++i) {
       reader.SetPlace(e, i);

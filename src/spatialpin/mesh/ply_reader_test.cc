@@ -229,5 +229,16 @@ TEST(PlyReader, HugeDeclaredCountsFailAsTruncatedWithoutAllocating) {
   EXPECT_THAT(ErrorOf(ply + "end_header\n"), HasSubstr("more than a mesh can index"));
 }
 
+// An element of no property declared 10^13 times: its records hold nothing,
+// so the mesh is read at once (the reader once counted them one by one).
+TEST(PlyReader, AnElementOfNoPropertyIsSkippedWhateverItsCount) {
+  const std::string ply = std::string(kUnitSquareHeader) +
+                          "element nothing 14444444444444\nelement face 1\nproperty list uchar int vertex_indices\n"
+                          "end_header\n" + kUnitSquareVertices + "4 0 1 2 3\n";
+  const TriangleMesh m = ParsePly(ply, "empty_records.ply");
+  EXPECT_EQ(m.vertices.size(), 4u);
+  EXPECT_EQ(m.faces.size(), 2u);
+}
+
 }  // namespace
 }  // namespace spatialpin
