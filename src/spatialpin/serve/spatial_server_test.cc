@@ -119,6 +119,22 @@ TEST_F(Server, HealthzSaysOk) {
   EXPECT_EQ(j["scenes"], 0);
 }
 
+// A raw connection to the server that has sent `text` (a request's start
+// and nothing more); -1 when it could not connect or send.
+int ConnectAndSend(int port, const std::string& text) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (fd < 0 || ::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
+      ::send(fd, text.data(), text.size(), 0) != static_cast<ssize_t>(text.size())) {
+    if (fd >= 0) ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
 TEST_F(Server, SlowClientsDoNotKeepHealthzFromAnswering) {
   ServerOptions o;
   o.threads = 2;
@@ -126,14 +142,8 @@ TEST_F(Server, SlowClientsDoNotKeepHealthzFromAnswering) {
   // Ten slow-loris connections: a request line and one header, then nothing (issue 16: /healthz once waited 60 s).
   std::vector<int> slow;
   for (int i = 0; i < 10; ++i) {
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_port = htons(static_cast<uint16_t>(port_));
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
-    const std::string partial = "POST /v1/ask HTTP/1.1\r\nHost: x\r\n";
-    ASSERT_EQ(::send(fd, partial.data(), partial.size(), 0), static_cast<ssize_t>(partial.size()));
+    const int fd = ConnectAndSend(port_, "POST /v1/ask HTTP/1.1\r\nHost: x\r\n");
+    ASSERT_GE(fd, 0);
     slow.push_back(fd);
   }
   auto c = Client();
@@ -155,14 +165,8 @@ TEST_F(Server, TricklingClientsAreCutAtTheRequestTimeout) {
   Start(o);
   std::vector<int> slow;
   for (int i = 0; i < 40; ++i) {
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_port = htons(static_cast<uint16_t>(port_));
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
-    const std::string line = "POST /v1/ask HTTP/1.1\r\nX-Slow: ";
-    ASSERT_EQ(::send(fd, line.data(), line.size(), 0), static_cast<ssize_t>(line.size()));
+    const int fd = ConnectAndSend(port_, "POST /v1/ask HTTP/1.1\r\nX-Slow: ");
+    ASSERT_GE(fd, 0);
     slow.push_back(fd);
   }
   std::atomic<bool> done{false};
