@@ -14,10 +14,27 @@ option(SPATIALPIN_BUILD_PYTHON "Build the Python module (python/; its archives t
 # Sanitized builds instrument every target, so they are set before any is made.
 option(SPATIALPIN_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SPATIALPIN_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies the sanitizers)" OFF)
+# UBSan's null and alignment checks cost ~40 % of a sanitized compile and add
+# little here: ASan reports a null dereference itself, and x86-64 does not
+# fault on misaligned loads.
+set(SP_SANITIZERS -fsanitize=address,undefined -fno-sanitize=null,alignment)
 if(SPATIALPIN_SANITIZE OR SPATIALPIN_FUZZ)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(${SP_SANITIZERS} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen picks its allocator by __SANITIZE_ADDRESS__; the translation units
+  # built uninstrumented (below) must agree with the rest, or an Eigen
+  # matrix made in one is freed wrongly in another.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=0)
+  # What the tests check for the binaries they run (their own files are not
+  # instrumented, so __SANITIZE_ADDRESS__ does not tell).
+  add_compile_definitions(SPATIALPIN_SANITIZED=1)
 endif()
+# The libraries and the command compile as unity batches (~3x faster: the
+# heavy headers are parsed and their templates instantiated once per batch
+# rather than per file). Tests are not batched: each test file keeps its own
+# helpers under short local names.
+option(SPATIALPIN_UNITY_BUILD "Compile the libraries in unity batches" ON)
+set(SP_UNITY_BATCH 16)
 # The sanitized suite of `make test` (CMAKE_BUILD_TYPE=Sanitize): -O1 keeps
 # ASan's slowdown small and compiles fast; -g1 (line tables only) gives
 # reports with file:line at a fraction of -g's compile time.
@@ -44,6 +61,7 @@ function(sp_domain name)
   set(target sp_${name})
   if(sources)
     add_library(${target} STATIC ${sources})
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ${SPATIALPIN_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE ${SP_UNITY_BATCH})
     target_include_directories(${target} PUBLIC ${SP_SRC_ROOT})
     target_compile_definitions(${target} PUBLIC SPATIALPIN_VERSION="${PROJECT_VERSION}")
     target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
@@ -100,11 +118,22 @@ foreach(domain IN LISTS SP_DOMAINS)
 endforeach()
 
 # CGAL is ~200x slower unoptimised and heavy to compile: each use sits in one
-# translation unit, always built with -O2.
+# translation unit, always built with -O2 (so never in a unity batch), and not
+# instrumented (CGAL's own code, several minutes to compile sanitized).
+set(SP_CGAL_OPTIONS -O2 -DNDEBUG)
+if(SPATIALPIN_SANITIZE OR SPATIALPIN_FUZZ)
+  list(APPEND SP_CGAL_OPTIONS -fno-sanitize=all)
+endif()
 set_source_files_properties(
   ${SP_SRC_ROOT}/spatialpin/geometry/obb_cgal.cc
   ${SP_SRC_ROOT}/spatialpin/mesh/convex_hull_cgal.cc
-  PROPERTIES COMPILE_OPTIONS "-O2;-DNDEBUG")
+  PROPERTIES COMPILE_OPTIONS "${SP_CGAL_OPTIONS}")
+# cpp-httplib brings in <resolv.h>, whose `_res` macro breaks Eigen's headers
+# later in a unity batch.
+set_source_files_properties(
+  ${SP_SRC_ROOT}/spatialpin/serve/deadline_http_server.cc
+  ${SP_SRC_ROOT}/spatialpin/serve/spatial_server.cc
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # LibTorch's headers do not compile with clang 14 as C++20 (an incomplete
 # c10::IValue in std::vector's constexpr members): with clang (the fuzz
@@ -122,31 +151,28 @@ target_link_libraries(sp_models PRIVATE ${TORCH_LIBRARIES})
 file(GLOB SP_CLI_SOURCES CONFIGURE_DEPENDS ${SP_SRC_ROOT}/spatialpin/cli/*.cc)
 list(FILTER SP_CLI_SOURCES EXCLUDE REGEX "_test\\.cc$")
 add_executable(spatialpin_cli ${SP_CLI_SOURCES})
-set_target_properties(spatialpin_cli PROPERTIES OUTPUT_NAME spatialpin)
+set_target_properties(spatialpin_cli PROPERTIES OUTPUT_NAME spatialpin UNITY_BUILD ${SPATIALPIN_UNITY_BUILD}
+                                                UNITY_BUILD_BATCH_SIZE ${SP_UNITY_BATCH})
 target_link_libraries(spatialpin_cli PRIVATE spatialpin CLI11::CLI11)
 
 if(SPATIALPIN_BUILD_TESTS)
   enable_testing()
 endif()
-# A sanitized extension would need the sanitizer runtime preloaded into Python.
-if(SPATIALPIN_BUILD_PYTHON AND (SPATIALPIN_SANITIZE OR SPATIALPIN_FUZZ))
-  message(STATUS "spatialpin: the Python module is left out of sanitized builds")
+if(SPATIALPIN_BUILD_PYTHON AND SPATIALPIN_FUZZ)
+  message(STATUS "spatialpin: the Python module is left out of fuzz builds")
 elseif(SPATIALPIN_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 
-# The part of the suite `make test` also runs under ASan + UBSan (target
-# sanitized_suite, tests labelled "sanitized"; README "Hardening"): the
-# folders' tests and the fuzz corpus replays (fuzz/CMakeLists.txt) that fit
-# CI's time beside the normal suite. `make sanitize` runs all of it.
-set(SP_SANITIZED_DOMAINS util geometry image mesh render)
-set(SP_SANITIZED_REPLAYS mesh ply)
-if(SPATIALPIN_BUILD_TESTS)
-  add_custom_target(sanitized_suite)
+# Sanitized, the leak checker skips the leaks of uninstrumented Debian
+# libraries (cmake/lsan_suppressions.txt).
+set(SP_LSAN_OPTIONS)
+if(SPATIALPIN_SANITIZE)
+  set(SP_LSAN_OPTIONS "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/cmake/lsan_suppressions.txt")
 endif()
 
 if(SPATIALPIN_BUILD_TESTS)
-  include(GoogleTest)
+  include(cmake/SuiteTests.cmake)
   foreach(domain IN LISTS SP_DOMAINS ITEMS cli)
     file(GLOB_RECURSE domain_tests CONFIGURE_DEPENDS
          ${SP_SRC_ROOT}/spatialpin/${domain}/*_test.cc)
@@ -161,21 +187,19 @@ if(SPATIALPIN_BUILD_TESTS)
         endforeach()
       endif()
       target_link_libraries(${domain}_test PRIVATE GTest::gtest_main GTest::gmock)
+      # Sanitized, the test files themselves are not instrumented (what runs
+      # under ASan + UBSan is the library and the command they drive): that
+      # halves the sanitized build.
+      if(SPATIALPIN_SANITIZE)
+        target_compile_options(${domain}_test PRIVATE -fno-sanitize=all)
+      endif()
       target_compile_definitions(${domain}_test PRIVATE
         SPATIALPIN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
         SPATIALPIN_CLI="$<TARGET_FILE:spatialpin_cli>")
       if(domain STREQUAL "cli")
         add_dependencies(cli_test spatialpin_cli)
       endif()
-      set(label)  # one label at most: gtest_discover_tests splits a list of them
-      if(domain IN_LIST SP_SANITIZED_DOMAINS)
-        set(label LABELS sanitized)
-        add_dependencies(sanitized_suite ${domain}_test)
-      endif()
-      gtest_discover_tests(${domain}_test
-        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-        DISCOVERY_TIMEOUT 60
-        PROPERTIES TIMEOUT 600 ${label})
+      sp_add_suite_tests(${domain}_test TIMEOUT 1800 ENVIRONMENT "${SP_LSAN_OPTIONS}")
     endif()
   endforeach()
 endif()

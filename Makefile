@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 DEMO_DIR ?= demo_out
 
-.PHONY: all deps configure build cli python demo test test-sanitized bench sanitize fuzz clean
+.PHONY: all deps configure build cli python demo test test-release bench fuzz clean
 
 all: build
 
@@ -28,30 +28,20 @@ python: configure
 demo: cli
 	@bash scripts/demo.sh $(BUILD_DIR)/spatialpin $(DEMO_DIR)
 
-# The suite, then its sanitized part (test-sanitized).
-test: build
+# The whole suite, built once with AddressSanitizer + UndefinedBehaviorSanitizer
+# (build type Sanitize: -O1 -g1; README "Hardening"). CI runs exactly this.
+SANITIZE_DIR ?= build-sanitize
+test: deps
+	@cmake -S . -B $(SANITIZE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Sanitize -DSPATIALPIN_SANITIZE=ON >/dev/null
+	@cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	@cd $(SANITIZE_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# The same suite in the Release build the commands run from.
+test-release: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
-	@$(MAKE) --no-print-directory test-sanitized
 
 bench: cli
 	@$(BUILD_DIR)/spatialpin bench
-
-# AddressSanitizer + UndefinedBehaviorSanitizer builds (-O1 -g1, no Python
-# module): test-sanitized is the part of the suite CI runs (the tests
-# labelled "sanitized", CMakeLists.txt's SP_SANITIZED_DOMAINS and the fuzz
-# corpus replays); sanitize is the whole suite.
-SANITIZE_DIR ?= build-sanitize
-SANITIZE_CONFIGURE = cmake -S . -B $(SANITIZE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Sanitize -DSPATIALPIN_SANITIZE=ON \
-	-DSPATIALPIN_BUILD_PYTHON=OFF >/dev/null
-test-sanitized: deps
-	@$(SANITIZE_CONFIGURE)
-	@cmake --build $(SANITIZE_DIR) -j $(JOBS) --target sanitized_suite
-	@cd $(SANITIZE_DIR) && ctest -L sanitized --output-on-failure -j $(JOBS)
-
-sanitize: deps
-	@$(SANITIZE_CONFIGURE)
-	@cmake --build $(SANITIZE_DIR) -j $(JOBS)
-	@cd $(SANITIZE_DIR) && ctest --output-on-failure -j $(JOBS)
 
 # Each libFuzzer target for FUZZ_SECONDS (default 60) from fuzz/corpus/ (clang-14).
 FUZZ_DIR ?= build-fuzz

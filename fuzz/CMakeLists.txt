@@ -2,8 +2,8 @@
 # LLVMFuzzerTestOneInput. With SPATIALPIN_FUZZ it becomes <name>_fuzz, a
 # libFuzzer binary (run by scripts/run_fuzz.sh, `make fuzz`); in a test build
 # it becomes <name>_replay, which the ctest fuzz_replay_<name> runs on
-# fuzz/corpus/<name>/ so that CI replays every committed input (those in
-# SP_SANITIZED_REPLAYS also under ASan + UBSan: label "sanitized").
+# fuzz/corpus/<name>/ so that CI replays every committed input (under ASan +
+# UBSan, as the whole suite runs in `make test`).
 set(SP_FUZZ_TARGETS "" CACHE INTERNAL "")
 function(sp_fuzz_target name)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
@@ -20,11 +20,7 @@ function(sp_fuzz_target name)
     target_include_directories(${name}_replay PRIVATE ${PROJECT_SOURCE_DIR})
     target_link_libraries(${name}_replay PRIVATE ${ARG_DEPS})
     add_test(NAME fuzz_replay_${name} COMMAND ${name}_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
-    set_tests_properties(fuzz_replay_${name} PROPERTIES TIMEOUT 300 LABELS fuzz_replay)
-    if(name IN_LIST SP_SANITIZED_REPLAYS)
-      set_property(TEST fuzz_replay_${name} APPEND PROPERTY LABELS sanitized)
-      add_dependencies(sanitized_suite ${name}_replay)
-    endif()
+    set_tests_properties(fuzz_replay_${name} PROPERTIES TIMEOUT 300 LABELS fuzz_replay ENVIRONMENT "${SP_LSAN_OPTIONS}")
   endif()
 endfunction()
 

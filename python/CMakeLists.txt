@@ -33,11 +33,24 @@ foreach(file IN LISTS SP_PY_FILES)
                      COMMAND ${CMAKE_COMMAND} -E copy_if_different ${file} ${SP_PY_PACKAGE}/${name})
 endforeach()
 
+# Under the sanitizers the extension needs ASan's runtime loaded before
+# anything else in the interpreter, and libstdc++ with it (ASan's throw
+# interceptor needs it present at start-up; CPython does not link it);
+# CPython's own allocations are left out of leak checking.
+set(SP_PY_SANITIZER_ENV)
+if(SPATIALPIN_SANITIZE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                  OUTPUT_VARIABLE SP_LIBASAN OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                  OUTPUT_VARIABLE SP_LIBSTDCXX OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(SP_PY_SANITIZER_ENV "LD_PRELOAD=${SP_LIBASAN} ${SP_LIBSTDCXX};ASAN_OPTIONS=detect_leaks=0")
+endif()
+
 if(SPATIALPIN_BUILD_TESTS)
   add_test(NAME python_tests
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
            WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(python_tests PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SPATIALPIN_CLI=$<TARGET_FILE:spatialpin_cli>;PYTHONDONTWRITEBYTECODE=1"
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SPATIALPIN_CLI=$<TARGET_FILE:spatialpin_cli>;PYTHONDONTWRITEBYTECODE=1;${SP_PY_SANITIZER_ENV}"
     TIMEOUT 900)
 endif()

@@ -23,11 +23,11 @@
 #include "spatialpin/scene/scene_folder.h"
 #include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
+#include "spatialpin/util/units.h"
 
 namespace spatialpin::cli {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 void PrintSummary(const SceneChange& c) {
   const CameraChange& cam = c.camera;

@@ -1,6 +1,7 @@
 // The hostile inputs of issue 16, each against the built `spatialpin` as a
-// user runs it, under a memory limit (RLIMIT_AS via ulimit -v) and a
-// wall-clock limit, both with wide margins: the exit code, the message
+// user runs it, under a memory limit (RLIMIT_AS via ulimit -v; ASan's
+// hard_rss_limit_mb in the sanitized build) and a wall-clock limit, both
+// with wide margins: the exit code, the message
 // (`spatialpin: error: FILE: field: problem`, never an internal error), and
 // that nothing else of the user's was lost. Inputs are generated here.
 
@@ -31,8 +32,10 @@ using spatialpin::testing::Quote;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kAddressSanitizer = true;  // its shadow memory needs terabytes of address space
+#if defined(SPATIALPIN_SANITIZED)
+// Its shadow memory needs terabytes of address space, so RLIMIT_AS cannot
+// bound it; ASan's own resident-memory cap does instead.
+constexpr bool kAddressSanitizer = true;
 #else
 constexpr bool kAddressSanitizer = false;
 #endif
@@ -73,7 +76,10 @@ class HostileInput : public ::testing::Test {
 
   // `spatialpin <args>` under the limits; `elapsed_s` is its wall time.
   static CliResult Bounded(const std::string& args, double* elapsed_s = nullptr) {
-    const std::string limits = kAddressSanitizer ? "" : fmt::format("ulimit -v {} && ", kMemoryLimitMb * 1024);
+    const std::string limits =
+        kAddressSanitizer
+            ? fmt::format("export ASAN_OPTIONS=\"${{ASAN_OPTIONS:+$ASAN_OPTIONS:}}hard_rss_limit_mb={}\" && ", kMemoryLimitMb)
+            : fmt::format("ulimit -v {} && ", kMemoryLimitMb * 1024);
     const auto start = std::chrono::steady_clock::now();
     // The shell runs the limits, then the binary (RunCli quotes it first, so it is spliced in here).
     const CliResult r = spatialpin::testing::RunCli(args, *root_, limits + fmt::format("timeout -s KILL {} ", kTimeLimitS));

@@ -4,11 +4,17 @@
 #include <cmath>
 #include <numbers>
 
+#include <Eigen/Geometry>
+
 namespace spatialpin {
 
 namespace {
 constexpr double kDistinctWd = 0.15;
 }  // namespace
+
+Eigen::Matrix3d RotationAboutZ(double rad) {
+  return Eigen::AngleAxisd(rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
 
 double YawOf(const Eigen::Matrix3d& r) { return std::atan2(r(1, 0) - r(0, 1), r(0, 0) + r(1, 1)); }
 

@@ -9,6 +9,8 @@ namespace spatialpin {
 // Angles of a rotation or a camera in the world frame (z up), independent of
 // the camera frame; shared by scene comparison and the synth ground truth.
 
+// The rotation by `rad` about world z, counter-clockwise seen from above.
+Eigen::Matrix3d RotationAboutZ(double rad);
 // Yaw of a rotation: the angle of the rotation about world z closest to it,
 // counter-clockwise seen from above positive.
 double YawOf(const Eigen::Matrix3d& r);

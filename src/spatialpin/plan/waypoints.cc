@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "spatialpin/util/error.h"
+#include "spatialpin/util/units.h"
 
 namespace spatialpin {
 namespace {
@@ -78,7 +79,6 @@ std::vector<SemanticWaypoint> PlanWaypoints(const MotionPlan& plan, const Scene&
   out.push_back(start);
   Eigen::Matrix3d R = moving.world_from_object.RotationMatrix();
   Eigen::Vector3d c = moving.Center();
-  constexpr double kDegToRad = M_PI / 180.0;
   for (size_t i = 0; i < plan.steps.size(); ++i) {
     const PlanStep& s = plan.steps[i];
     SemanticWaypoint w;
@@ -86,11 +86,11 @@ std::vector<SemanticWaypoint> PlanWaypoints(const MotionPlan& plan, const Scene&
     w.kind = s.kind;
     switch (s.kind) {
       case ManipulationKind::kRotateSelf:
-        R = RotateSelf(R, s.self_axis, s.angle_deg * kDegToRad);
+        R = RotateSelf(R, s.self_axis, s.angle_deg * kDeg);
         w.resample.sign = {0, 0, 1};  // make room by lifting, never by lowering
         break;
       case ManipulationKind::kRotateWref:
-        R = RotateWref(R, c, Object(scene, s.target), s.relative_axis, s.fixed, s.angle_deg * kDegToRad);
+        R = RotateWref(R, c, Object(scene, s.target), s.relative_axis, s.fixed, s.angle_deg * kDeg);
         w.resample.sign = {0, 0, 1};
         break;
       case ManipulationKind::kTranslateTarObj: {

@@ -5,12 +5,12 @@
 
 #include "spatialpin/plan/plan_test_scene.h"
 #include "spatialpin/util/expect_error_test.h"
+#include "spatialpin/util/units.h"
 
 namespace spatialpin {
 namespace {
 
 using testing::TestBox;
-constexpr double kDeg = M_PI / 180;
 
 // An upright mover at the origin and a target 30 cm to its +x at the same height.
 struct Pair {

@@ -9,11 +9,11 @@
 
 #include "spatialpin/geometry/heading.h"
 #include "spatialpin/reason/change_question.h"
+#include "spatialpin/util/units.h"
 
 namespace spatialpin {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr double kDistanceChangeM = 0.01;  // smaller changes of a pair's distance count as "unchanged"
 
 
@@ -23,8 +23,8 @@ std::string Figure(double v) {
   const int decimals = a >= 1 || a == 0 ? 1 : std::min(4, 1 - static_cast<int>(std::floor(std::log10(a))));
   return fmt::format("{:.{}f}", v, decimals);
 }
-std::string Cm(double m) { return Figure(m * 100) + " cm"; }
-std::string Deg(double rad) { return Figure(rad * kRadToDeg) + " deg"; }
+std::string CmFigure(double m) { return Figure(m * 100) + " cm"; }
+std::string DegFigure(double rad) { return Figure(rad * kRadToDeg) + " deg"; }
 std::string VecCm(const Eigen::Vector3d& v) {
   return fmt::format("(x {:+.1f}, y {:+.1f}, z {:+.1f}) cm", v.x() * 100, v.y() * 100, v.z() * 100);
 }
@@ -46,7 +46,7 @@ ChangeAnswer Number(double v, const char* unit, std::string evidence) {
   a.type = "number";
   a.number = v;
   a.unit = unit;
-  a.text = std::string(unit) == "m" ? Cm(v) : Deg(v);
+  a.text = std::string(unit) == "m" ? CmFigure(v) : DegFigure(v);
   a.evidence = std::move(evidence);
   return a;
 }
@@ -111,13 +111,13 @@ ChangeAnswer Value(const Q& q, double value, double threshold, const char* unit,
 
 ChangeAnswer ObjectPosition(const ObjectChange& o, const Q& q) {
   const Eigen::Vector3d t = q.apparent ? o.apparent_translation_m : o.translation_m;
-  const std::string evidence = fmt::format("{} moved {} {}{}", Describe(o.name), Cm(t.norm()), VecCm(t),
+  const std::string evidence = fmt::format("{} moved {} {}{}", Describe(o.name), CmFigure(t.norm()), VecCm(t),
                                            q.apparent ? " as the images show it (camera change kept)" : "");
   switch (q.form) {
     case Q::Form::kDirection:
       return Text(Directions(t, kMinMoveM), evidence);
     case Q::Form::kDescribe:
-      return Text(fmt::format("{}, {} in all", Directions(t, kMinMoveM), Cm(t.norm())), evidence);
+      return Text(fmt::format("{}, {} in all", Directions(t, kMinMoveM), CmFigure(t.norm())), evidence);
     case Q::Form::kAxis: {
       int axis = 0;
       t.cwiseAbs().maxCoeff(&axis);
@@ -149,8 +149,8 @@ ChangeAnswer ObjectRotation(const ObjectChange& o, const Q& q) {
   const std::string evidence = fmt::format(
       "{} turned {} {} about the vertical (seen from above; known modulo {:.0f} deg by its box), {} about its own W "
       "axis, {} about its own D axis",
-      Describe(o.name), Deg(std::abs(yaw)), Turn(yaw), o.yaw_period_rad * kRadToDeg, Deg(OwnTurn(o, 0, false)),
-      Deg(OwnTurn(o, 1, false)));
+      Describe(o.name), DegFigure(std::abs(yaw)), Turn(yaw), o.yaw_period_rad * kRadToDeg, DegFigure(OwnTurn(o, 0, false)),
+      DegFigure(OwnTurn(o, 1, false)));
   if (q.form == Q::Form::kDirection)
     return Text(std::abs(yaw) > kMinTurnRad ? Turn(yaw) : "it did not rotate", evidence);
   if (q.form == Q::Form::kAxis) {
@@ -168,11 +168,11 @@ ChangeAnswer ObjectRotation(const ObjectChange& o, const Q& q) {
 
 ChangeAnswer ObjectTilt(const ObjectChange& o, const Q& q) {
   std::string evidence = fmt::format("{} was inclined {} from the vertical, then {} (change {:+.1f} deg)",
-                                     Describe(o.name), Deg(o.tilt_a_rad), Deg(o.tilt_b_rad), o.TiltChange() * kRadToDeg);
+                                     Describe(o.name), DegFigure(o.tilt_a_rad), DegFigure(o.tilt_b_rad), o.TiltChange() * kRadToDeg);
   if (q.world_axis >= 0 && q.world_axis < 2) {
     const double a = LeanAlong(o.axes_a.col(2), q.world_axis), b = LeanAlong(o.axes_b.col(2), q.world_axis);
     evidence += fmt::format("; leaning {} {} towards {}, then {}", q.world_axis == 0 ? "left-right" : "front-back",
-                            Deg(a), q.world_axis == 0 ? "the right" : "the back", Deg(b));
+                            DegFigure(a), q.world_axis == 0 ? "the right" : "the back", DegFigure(b));
     if (q.when == Q::When::kFirst) return Number(std::abs(a), "rad", evidence);
     if (q.when == Q::When::kSecond) return Number(std::abs(b), "rad", evidence);
     Q signed_q = q;
@@ -206,13 +206,13 @@ ChangeAnswer AboutPair(const SceneChange& change, const ObjectChange& x, const O
     const std::string evidence = fmt::format("{} moved {}, {} moved {}: {} relative to it", Describe(x.name),
                                              VecCm(x.translation_m), Describe(y.name), VecCm(y.translation_m), VecCm(t));
     if (q.form == Q::Form::kDirection || q.form == Q::Form::kDescribe)
-      return Text(fmt::format("{}, {} in all", Directions(t, kMinMoveM), Cm(t.norm())), evidence);
+      return Text(fmt::format("{}, {} in all", Directions(t, kMinMoveM), CmFigure(t.norm())), evidence);
     return Value(q, t.norm(), kMinMoveM, "m", evidence);
   }
   if (q.quantity == Q::Quantity::kAngleBetween) {
     const double a = AngleBetweenUp(x.axes_a, y.axes_a), b = AngleBetweenUp(x.axes_b, y.axes_b);
     const std::string evidence = fmt::format("the H axes of {} and {} were {} apart, then {}", Describe(x.name),
-                                             Describe(y.name), Deg(a), Deg(b));
+                                             Describe(y.name), DegFigure(a), DegFigure(b));
     if (q.when == Q::When::kFirst) return Number(a, "rad", evidence);
     if (q.when == Q::When::kSecond) return Number(b, "rad", evidence);
     return Signed(q, b - a, kMinTiltRad, "rad", evidence);
@@ -222,8 +222,8 @@ ChangeAnswer AboutPair(const SceneChange& change, const ObjectChange& x, const O
     if ((pc.id_a1 == x.id_a && pc.id_a2 == y.id_a) || (pc.id_a1 == y.id_a && pc.id_a2 == x.id_a)) p = &pc;
   if (!p) return NotAnswered("no distance between these two objects");
   const std::string evidence = fmt::format("the distance between {} and {} went from {} to {} ({:+.1f} cm)",
-                                           Describe(x.name), Describe(y.name), Cm(p->distance_a_m),
-                                           Cm(p->distance_b_m), (p->distance_b_m - p->distance_a_m) * 100);
+                                           Describe(x.name), Describe(y.name), CmFigure(p->distance_a_m),
+                                           CmFigure(p->distance_b_m), (p->distance_b_m - p->distance_a_m) * 100);
   if (q.when == Q::When::kFirst) return Number(p->distance_a_m, "m", evidence);
   if (q.when == Q::When::kSecond) return Number(p->distance_b_m, "m", evidence);
   return Signed(q, p->distance_b_m - p->distance_a_m, kDistanceChangeM, "m", evidence);
@@ -279,8 +279,8 @@ ChangeAnswer AboutCamera(const SceneChange& change, const Q& q) {
   const std::string evidence = fmt::format(
       "camera moved {} {} ({}), turned {} {}, shot angle {} -> {} below the horizon, total rotation {} "
       "(alignment: {}, {} static objects)",
-      Cm(c.translation_m.norm()), VecCm(c.translation_m), Directions(c.translation_m, 0.02), Deg(std::abs(c.yaw_rad)),
-      Turn(c.yaw_rad), Deg(c.pitch_a_rad), Deg(c.pitch_b_rad), Deg(c.rotation_rad), c.source, c.static_objects);
+      CmFigure(c.translation_m.norm()), VecCm(c.translation_m), Directions(c.translation_m, 0.02), DegFigure(std::abs(c.yaw_rad)),
+      Turn(c.yaw_rad), DegFigure(c.pitch_a_rad), DegFigure(c.pitch_b_rad), DegFigure(c.rotation_rad), c.source, c.static_objects);
   const double pitch = c.pitch_b_rad - c.pitch_a_rad;
   if (q.form == Q::Form::kAxis) {
     // The camera's own axes: pitch turns about W (image right), roll about D

@@ -10,7 +10,7 @@ namespace {
 
 // Lower-case words: letters and digits kept, a possessive "'s" dropped,
 // everything else a separator.
-std::vector<std::string> Words(const std::string& text) {
+std::vector<std::string> QuestionWords(const std::string& text) {
   std::string clean;
   for (size_t i = 0; i < text.size(); ++i) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
@@ -41,9 +41,9 @@ std::string Padded(const char* phrase) {
 }
 
 // The question's words with whole-word and whole-phrase look-ups.
-class Text {
+class QuestionText {
  public:
-  explicit Text(std::vector<std::string> words) : words_(std::move(words)), joined_(Joined(words_)) {}
+  explicit QuestionText(std::vector<std::string> words) : words_(std::move(words)), joined_(Joined(words_)) {}
   const std::vector<std::string>& words() const { return words_; }
   std::string& joined() { return joined_; }
   bool Has(const char* phrase) const { return joined_.find(Padded(phrase)) != std::string::npos; }
@@ -68,16 +68,16 @@ class Text {
 
 // The matched objects named in the question, in the order they appear; each
 // found name is blanked so that a shorter name cannot match inside it.
-std::vector<const ObjectChange*> Mentioned(const SceneChange& change, Text& q) {
+std::vector<const ObjectChange*> Mentioned(const SceneChange& change, QuestionText& q) {
   std::vector<const ObjectChange*> by_length;
   for (const auto& o : change.objects) by_length.push_back(&o);
   std::stable_sort(by_length.begin(), by_length.end(), [](const ObjectChange* x, const ObjectChange* y) {
-    return Joined(Words(x->name)).size() > Joined(Words(y->name)).size();
+    return Joined(QuestionWords(x->name)).size() > Joined(QuestionWords(y->name)).size();
   });
   std::vector<std::pair<size_t, const ObjectChange*>> found;
   std::string& text = q.joined();
   for (const ObjectChange* o : by_length) {
-    const std::string name = Joined(Words(o->name));
+    const std::string name = Joined(QuestionWords(o->name));
     if (name.size() <= 2) continue;
     const size_t at = text.find(name);
     if (at == std::string::npos) continue;
@@ -90,7 +90,7 @@ std::vector<const ObjectChange*> Mentioned(const SceneChange& change, Text& q) {
   return out;
 }
 
-void ReadForm(const Text& q, ChangeQuestion& c) {
+void ReadForm(const QuestionText& q, ChangeQuestion& c) {
   using F = ChangeQuestion::Form;
   const bool which = q.StartsWith({"which", "what object", "what objects", "along which", "in which", "about which",
                                    "around which", "in what", "along what", "what direction", "what axis"});
@@ -113,7 +113,7 @@ void ReadForm(const Text& q, ChangeQuestion& c) {
 }
 
 // A world direction named in the question (for a move or a lean).
-void ReadDirection(const Text& q, ChangeQuestion& c) {
+void ReadDirection(const QuestionText& q, ChangeQuestion& c) {
   const auto set = [&](int axis, int sign) {
     c.world_axis = axis;
     c.sign = sign;
@@ -130,7 +130,7 @@ void ReadDirection(const Text& q, ChangeQuestion& c) {
   else if (before_axis == "z") set(2, 0);
 }
 
-void ReadWhen(const Text& q, ChangeQuestion& c) {
+void ReadWhen(const QuestionText& q, ChangeQuestion& c) {
   const bool change = c.comparison != 0 || q.Any({"change", "changed", "changes", "difference", "compared",
                                                   "relative to the first", "from the first", "between the two images",
                                                   "become", "becomes", "became", "than before", "than in the first"});
@@ -141,7 +141,7 @@ void ReadWhen(const Text& q, ChangeQuestion& c) {
     c.when = ChangeQuestion::When::kFirst;
 }
 
-void ReadComparison(const Text& q, ChangeQuestion& c) {
+void ReadComparison(const QuestionText& q, ChangeQuestion& c) {
   if (q.Any({"more upright", "straighter", "straighten", "straightened", "less tilted", "less inclined"}))
     c.comparison = -1;
   else if (q.Any({"more", "increase", "increased", "increases", "larger", "bigger", "greater", "grow", "grew",
@@ -152,11 +152,11 @@ void ReadComparison(const Text& q, ChangeQuestion& c) {
     c.comparison = -1;
 }
 
-bool TiltWords(const Text& q) {
+bool TiltWords(const QuestionText& q) {
   return q.Any({"incline", "inclines", "inclined", "inclination", "tilt", "tilted", "tilts", "tilting", "lean",
                 "leans", "leaning", "leaned", "upright", "straighter", "ground plane"});
 }
-bool RotationWords(const Text& q) {
+bool RotationWords(const QuestionText& q) {
   return q.Any({"rotate", "rotates", "rotated", "rotation", "rotating", "turn", "turns", "turned", "spin", "spun",
                 "twist", "twisted", "clockwise", "counterclockwise", "anticlockwise", "orientation", "yaw", "pan",
                 "panned"});
@@ -167,7 +167,7 @@ bool RotationWords(const Text& q) {
 ChangeQuestion ParseChangeQuestion(const SceneChange& change, const std::string& question) {
   using Q = ChangeQuestion;
   Q c;
-  Text q(Words(question));
+  QuestionText q(QuestionWords(question));
   c.objects = Mentioned(change, q);
   ReadForm(q, c);
   ReadComparison(q, c);

@@ -1,4 +1,5 @@
 #include "spatialpin/reason/context_text.h"
+#include "spatialpin/util/units.h"
 
 #include <cmath>
 
@@ -8,7 +9,6 @@ namespace spatialpin {
 
 namespace {
 
-constexpr double kCmPerM = 100.0;
 
 std::string Vec(const Eigen::Vector3d& v, int decimals) {
   return fmt::format("[{}, {}, {}]", FormatFixed(v.x(), decimals), FormatFixed(v.y(), decimals),
@@ -22,6 +22,8 @@ std::string FormatFixed(double v, int decimals) {
   if (s.front() == '-' && s.find_first_not_of("0.", 1) == std::string::npos) s.erase(0, 1);
   return s;
 }
+
+std::string FormatCm(double m) { return FormatFixed(kCmPerM * m, 1) + " cm"; }
 
 std::string AxisDirectionWord(const Eigen::Vector3d& a) {
   int k = 0;

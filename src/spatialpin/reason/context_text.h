@@ -33,6 +33,9 @@ std::string ObjectContextText(const SceneObject& object, const ObjectRelations* 
 // rounds to zero prints unsigned) and never in exponent notation.
 std::string FormatFixed(double v, int decimals);
 
+// A length in metres as centimetres with one decimal: "12.3 cm".
+std::string FormatCm(double m);
+
 // The world direction an axis points to most: "right"/"left" (±x),
 // "back"/"front" (±y), "up"/"down" (±z); ties go to x, then y.
 std::string AxisDirectionWord(const Eigen::Vector3d& axis_world);

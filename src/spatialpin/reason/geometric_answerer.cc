@@ -13,12 +13,11 @@
 #include "spatialpin/scene/relations.h"
 #include "spatialpin/scene/scene_json.h"
 #include "spatialpin/util/error.h"
+#include "spatialpin/util/units.h"
 
 namespace spatialpin {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-constexpr double kCmPerM = 100.0;
 constexpr double kLeanSectorRad = std::numbers::pi / 4;  // "toward" = within 45 degrees
 
 // Closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
@@ -88,8 +87,7 @@ struct TriangleSet {
   }
 };
 
-std::string Cm(double m) { return FormatFixed(kCmPerM * m, 1) + " cm"; }
-std::string Deg(double rad) { return FormatFixed(rad * kRadToDeg, 1) + "°"; }
+std::string DegreeText(double rad) { return FormatFixed(rad * kRadToDeg, 1) + "°"; }
 
 // What the answers are computed from, per ok object.
 struct Facts {
@@ -194,23 +192,23 @@ class Answerer {
   std::pair<double, std::string> Key(const Facts& f) const {
     const std::string& name = f.object->name;
     const std::string& fam = q_.family;
-    if (fam == "left_of") return {-f.centre.x(), fmt::format("{} centre x = {}", name, Cm(f.centre.x()))};
-    if (fam == "behind") return {f.centre.y(), fmt::format("{} centre y (away) = {}", name, Cm(f.centre.y()))};
-    if (fam == "above") return {f.centre.z(), fmt::format("{} centre z = {}", name, Cm(f.centre.z()))};
+    if (fam == "left_of") return {-f.centre.x(), fmt::format("{} centre x = {}", name, FormatCm(f.centre.x()))};
+    if (fam == "behind") return {f.centre.y(), fmt::format("{} centre y (away) = {}", name, FormatCm(f.centre.y()))};
+    if (fam == "above") return {f.centre.z(), fmt::format("{} centre z = {}", name, FormatCm(f.centre.z()))};
     if (fam == "bigger")
       return {f.volume_m3, fmt::format("{} volume = {} cm³ ({})", name, FormatFixed(f.volume_m3 * 1e6, 0),
                                        f.mesh_volume ? "mesh" : "box W×D×H")};
     if (fam == "taller")
-      return {f.top_z, fmt::format("{} top = {} above the table", name, Cm(f.top_z - table_z_.value_or(0)))};
-    if (fam == "wider") return {f.object->size_m.x(), fmt::format("{} W = {}", name, Cm(f.object->size_m.x()))};
-    if (fam == "deeper") return {f.object->size_m.y(), fmt::format("{} D = {}", name, Cm(f.object->size_m.y()))};
+      return {f.top_z, fmt::format("{} top = {} above the table", name, FormatCm(f.top_z - table_z_.value_or(0)))};
+    if (fam == "wider") return {f.object->size_m.x(), fmt::format("{} W = {}", name, FormatCm(f.object->size_m.x()))};
+    if (fam == "deeper") return {f.object->size_m.y(), fmt::format("{} D = {}", name, FormatCm(f.object->size_m.y()))};
     // more_tilted: from the vertical, or along one direction.
-    if (q_.axis == 2) return {f.tilt, fmt::format("{} tilt = {}", name, Deg(f.tilt))};
+    if (q_.axis == 2) return {f.tilt, fmt::format("{} tilt = {}", name, DegreeText(f.tilt))};
     const double lean = f.Lean(q_.axis);
     if (q_.toward == 0)
-      return {std::abs(lean), fmt::format("{} lean in the {} = {}", name, LeanPlane(q_.axis), Deg(lean))};
+      return {std::abs(lean), fmt::format("{} lean in the {} = {}", name, LeanPlane(q_.axis), DegreeText(lean))};
     return {q_.toward * lean,
-            fmt::format("{} lean toward {} = {}", name, DirectionWord(q_.axis, q_.toward), Deg(q_.toward * lean))};
+            fmt::format("{} lean toward {} = {}", name, DirectionWord(q_.axis, q_.toward), DegreeText(q_.toward * lean))};
   }
 
   Answer Compare(Answer& a) const {
@@ -267,13 +265,13 @@ class Answerer {
       if (id == from.object->id) continue;
       const double d = (f.centre - from.centre).norm();
       if (!best || (q_.reverse ? d > best_d : d < best_d)) best = &f, best_d = d;
-      evidence += fmt::format("{}{}: {}", evidence.empty() ? "" : "; ", f.object->name, Cm(d));
+      evidence += fmt::format("{}{}: {}", evidence.empty() ? "" : "; ", f.object->name, FormatCm(d));
     }
     if (!best) throw Error(fmt::format("{} is the only reconstructed object", from.Name()));
     a.type = Answer::Type::kObject;
     a.object_ids = {best->object->id};
     a.text = fmt::format("{}{}, {} from {} (centre to centre).", static_cast<char>(std::toupper(best->Name()[0])),
-                         best->Name().substr(1), Cm(best_d), from.Name());
+                         best->Name().substr(1), FormatCm(best_d), from.Name());
     a.evidence = "centre distances from " + from.object->name + ": " + evidence + FailedNote();
     return a;
   }
@@ -289,7 +287,7 @@ class Answerer {
   std::string LeanEvidence(const Facts& f) const {
     return fmt::format("{} tilt = {} from the vertical (lean toward the right {}, toward the back {}); tilted means more "
                        "than {}°",
-                       f.object->name, Deg(f.tilt), Deg(f.lean_x), Deg(f.lean_y), FormatFixed(kTiltedDeg, 0));
+                       f.object->name, DegreeText(f.tilt), DegreeText(f.lean_x), DegreeText(f.lean_y), FormatFixed(kTiltedDeg, 0));
   }
 
   Answer IsTilted(Answer& a) const {
@@ -304,7 +302,7 @@ class Answerer {
                            DirectionWord(q_.axis, q_.toward));
     } else {
       a.text = fmt::format("{}: {} is {} ({} from the vertical).", yes ? "Yes" : "No", f.Name(),
-                           tilted ? "tilted" : "upright", Deg(f.tilt));
+                           tilted ? "tilted" : "upright", DegreeText(f.tilt));
     }
     a.evidence = LeanEvidence(f);
     return a;
@@ -323,7 +321,7 @@ class Answerer {
     a.yes = yes;
     a.text = fmt::format("{}: {} {} {}.", yes ? "Yes" : "No", fa.Name(), yes ? "leans toward" : "does not lean toward",
                          fb.Name());
-    a.evidence = LeanEvidence(fa) + fmt::format("; its lean points {} away from the direction to {}", Deg(off),
+    a.evidence = LeanEvidence(fa) + fmt::format("; its lean points {} away from the direction to {}", DegreeText(off),
                                                 fb.object->name);
     return a;
   }
@@ -333,7 +331,7 @@ class Answerer {
     const int axis = std::abs(f.lean_x) >= std::abs(f.lean_y) ? 0 : 1;
     a.type = Answer::Type::kAxis;
     a.axis = AxisLetter(axis);
-    a.text = fmt::format("{}: {} leans most in the {} ({}).", a.axis, f.Name(), LeanPlane(axis), Deg(f.Lean(axis)));
+    a.text = fmt::format("{}: {} leans most in the {} ({}).", a.axis, f.Name(), LeanPlane(axis), DegreeText(f.Lean(axis)));
     a.evidence = LeanEvidence(f);
     return a;
   }
@@ -351,7 +349,7 @@ class Answerer {
     for (const auto& o : scene_.objects) {
       if (!o.ok) continue;
       const Facts& f = facts_.at(o.id);
-      evidence += fmt::format("{}{} tilt = {}", evidence.empty() ? "" : "; ", o.name, Deg(f.tilt));
+      evidence += fmt::format("{}{} tilt = {}", evidence.empty() ? "" : "; ", o.name, DegreeText(f.tilt));
       if ((f.tilt * kRadToDeg > kTiltedDeg) == q_.reverse) continue;
       ids.push_back(o.id);
       names += (names.empty() ? "" : ", ") + f.Name();
@@ -422,7 +420,7 @@ class Answerer {
       a.text = fmt::format("{} is {} {} ({}, along its local {}).", f.Name(), Reported(a), adjective[i], AxisLetter(i),
                            "xyz"[i]);
       const Eigen::Vector3d& s = f.object->size_m;
-      a.evidence = fmt::format("{} size W×D×H = {} × {} × {}", f.object->name, Cm(s.x()), Cm(s.y()), Cm(s.z()));
+      a.evidence = fmt::format("{} size W×D×H = {} × {} × {}", f.object->name, FormatCm(s.x()), FormatCm(s.y()), FormatCm(s.z()));
       return a;
     }
     if (fam == "tilt_angle") {
@@ -460,7 +458,7 @@ class Answerer {
                            Reported(a));
       a.evidence = fmt::format("{}; box-to-box gap {}, centres {} apart",
                                meshes ? "closest points of the placed meshes" : "closest points of the boxes (no meshes)",
-                               Cm(box_gap), Cm((fa.centre - fb.centre).norm()));
+                               FormatCm(box_gap), FormatCm((fa.centre - fb.centre).norm()));
       return a;
     }
     if (fam == "angle_between") {

@@ -16,10 +16,10 @@ namespace {
 
 // A word of the question (lower case), '@' for an object reference once the
 // references are masked, or one of , ; : (clause boundaries).
-struct Token {
+struct QuestionToken {
   std::string w;
 };
-using Tokens = std::vector<Token>;
+using Tokens = std::vector<QuestionToken>;
 
 Tokens Tokenize(std::string_view text) {
   Tokens out;

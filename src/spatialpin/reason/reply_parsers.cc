@@ -25,11 +25,11 @@ using reply::CleanLines;
 using reply::Fail;
 using reply::IsRefusal;
 using reply::JoinNonEmpty;
+using reply::kIcase;
 using reply::LastLabelled;
 using reply::Lower;
 using reply::Trim;
 
-constexpr auto kIcase = std::regex::icase | std::regex::ECMAScript;
 
 // ---- objects --------------------------------------------------------------
 

@@ -13,7 +13,6 @@ namespace spatialpin::reply {
 namespace {
 
 constexpr std::size_t kMaxQuotedReply = 600;
-constexpr auto kIcase = std::regex::icase | std::regex::ECMAScript;
 
 void EraseAll(std::string& s, std::string_view what) {
   for (std::size_t p; (p = s.find(what)) != std::string::npos;) s.erase(p, what.size());

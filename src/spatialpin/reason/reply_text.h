@@ -34,6 +34,9 @@ class ReplyError : public Error {
 // parsers' regexes recurse per character: an unbounded line overflows the stack).
 void CheckBounds(std::string_view stage, std::string_view reply);
 
+// Case-insensitive ECMAScript, the flags of every reply pattern.
+inline constexpr auto kIcase = std::regex::icase | std::regex::ECMAScript;
+
 std::string Trim(std::string_view s, std::string_view chars = " \t\r\n");
 std::string Lower(std::string s);
 

@@ -8,17 +8,17 @@
 
 #include "spatialpin/mesh/turn_symmetry.h"
 #include "spatialpin/util/json_file.h"
+#include "spatialpin/util/units.h"
+#include "spatialpin/geometry/heading.h"
 
 namespace spatialpin {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kRadToDeg = 180.0 / kPi;
 constexpr double kMinBaselineM = 0.05;   // two objects closer than this give no usable direction
 
 double Wrap(double a) { return std::remainder(a, 2 * kPi); }  // into [-pi, pi]
 
-Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
 
 // Yaw between two assigned-axes frames of one object (see ObjectChange).
 struct Yaw {
@@ -81,7 +81,7 @@ class Aligner {
       s_cos += pa.x() * pb.x() + pa.y() * pb.y();
       s_sin += pa.y() * pb.x() - pa.x() * pb.y();
     }
-    const Eigen::Matrix3d r = Rz(std::atan2(s_sin, s_cos));
+    const Eigen::Matrix3d r = RotationAboutZ(std::atan2(s_sin, s_cos));
     Eigen::Vector3d t = ca - r * cb;
     if (z_offset_) t.z() = *z_offset_;
     return Rigid3(r, t);
@@ -144,7 +144,7 @@ class Aligner {
 };
 
 nlohmann::json Vec(const Eigen::Vector3d& v) { return ToJson(v); }
-nlohmann::json VecCm(const Eigen::Vector3d& v) { return ToJson(Eigen::Vector3d(v * 100.0)); }
+nlohmann::json VecCmJson(const Eigen::Vector3d& v) { return ToJson(Eigen::Vector3d(v * 100.0)); }
 
 }  // namespace
 
@@ -289,7 +289,7 @@ nlohmann::json SceneChangeToJson(const SceneChange& change) {
                  {"world_a_from_world_b", ToJson(Eigen::MatrixXd(cam.world_a_from_world_b.Matrix()))},
                  {"camera_a_from_camera_b", ToJson(Eigen::MatrixXd(cam.camera_a_from_camera_b.Matrix()))},
                  {"translation_m", Vec(cam.translation_m)},
-                 {"translation_cm", VecCm(cam.translation_m)},
+                 {"translation_cm", VecCmJson(cam.translation_m)},
                  {"distance_m", cam.translation_m.norm()},
                  {"yaw_rad", cam.yaw_rad},
                  {"yaw_deg", cam.yaw_rad * kRadToDeg},
@@ -309,7 +309,7 @@ nlohmann::json SceneChangeToJson(const SceneChange& change) {
                        {"center_a_m", Vec(o.center_a)},
                        {"center_b_m", Vec(o.center_b)},
                        {"translation_m", Vec(o.translation_m)},
-                       {"translation_cm", VecCm(o.translation_m)},
+                       {"translation_cm", VecCmJson(o.translation_m)},
                        {"distance_m", o.Distance()},
                        {"apparent_translation_m", Vec(o.apparent_translation_m)},
                        {"yaw_rad", o.yaw_rad},

@@ -16,11 +16,11 @@ namespace {
 
 using reply::CleanLines;
 using reply::Fail;
+using reply::kIcase;
 using reply::Labelled;
 using reply::LastLabelled;
 using reply::Trim;
 
-constexpr auto kIcase = std::regex::icase | std::regex::ECMAScript;
 constexpr std::string_view kTasksStage = "tasks";
 constexpr std::string_view kGraspStage = "grasp";
 

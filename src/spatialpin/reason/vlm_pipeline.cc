@@ -12,12 +12,12 @@
 #include "spatialpin/reason/region_names.h"
 #include "spatialpin/scene/axes_overlay.h"
 #include "spatialpin/util/error.h"
+#include "spatialpin/util/units.h"
 
 namespace spatialpin {
 
 namespace {
 
-constexpr double kCmPerM = 100.0;
 
 std::string ObjectList(const std::vector<VlmObject>& objects, const AblationSwitches& switches) {
   std::string text;
@@ -26,7 +26,6 @@ std::string ObjectList(const std::vector<VlmObject>& objects, const AblationSwit
   return text;
 }
 
-std::string Cm(double m) { return FormatFixed(kCmPerM * m, 1) + " cm"; }
 
 const SceneObject& OkObject(const Scene& scene, int id, std::string_view stage) {
   const SceneObject* o = scene.Find(id);
@@ -129,12 +128,12 @@ ShotAngle VlmPipeline::Canonicalize(const Eigen::Vector3d& lo, const Eigen::Vect
   }
   const Eigen::Vector3d size = hi - lo;
   const std::string extent = fmt::format(
-      "width: from {} to {}\ndepth: from {} to {}\nheight: from {} to {}", Cm(lo.x()), Cm(hi.x()), Cm(lo.y()),
-      Cm(hi.y()), Cm(lo.z()), Cm(hi.z()));
+      "width: from {} to {}\ndepth: from {} to {}\nheight: from {} to {}", FormatCm(lo.x()), FormatCm(hi.x()), FormatCm(lo.y()),
+      FormatCm(hi.y()), FormatCm(lo.z()), FormatCm(hi.z()));
   VlmMessage user = UserTurn(
       FillPrompt(kStageCanonicalize,
                  {{"objects", ObjectList(objects_, switches_)},
-                  {"scene_size", fmt::format("{} x {} x {}", Cm(size.x()), Cm(size.y()), Cm(size.z()))},
+                  {"scene_size", fmt::format("{} x {} x {}", FormatCm(size.x()), FormatCm(size.y()), FormatCm(size.z()))},
                   {"scene_extent", extent}}),
       {});
   auto [reply, canonicalization] = SendParsed(kStageCanonicalize, user, ParseCanonicalizeReply);

@@ -10,14 +10,13 @@
 #include "spatialpin/reason/prompt_library.h"
 #include "spatialpin/reason/vlm_send.h"
 #include "spatialpin/util/error.h"
+#include "spatialpin/util/units.h"
 
 namespace spatialpin {
 namespace {
 
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
-std::string Cm(double m) { return FormatFixed(100.0 * m, 1) + " cm"; }
-std::string Deg(double rad) { return FormatFixed(kDegPerRad * rad, 1) + " deg"; }
+std::string DegText(double rad) { return FormatFixed(kRadToDeg * rad, 1) + " deg"; }
 
 VlmAnswer Send(const Vlm& vlm, std::string_view stage, std::string prompt, const std::vector<cv::Mat>& images,
                const VlmPipelineOptions& options) {
@@ -67,14 +66,14 @@ std::string ChangeContextText(const SceneChange& change) {
     text = fmt::format(
         "The camera moved {} (x {}, y {}, z {}) and turned {} {} seen from above; it looks {} below the horizon in "
         "the first image and {} in the second. (From {} objects that stayed put.)\n",
-        Cm(cam.translation_m.norm()), Cm(cam.translation_m.x()), Cm(cam.translation_m.y()), Cm(cam.translation_m.z()),
-        Deg(std::abs(cam.yaw_rad)), cam.yaw_rad >= 0 ? "counter-clockwise" : "clockwise", Deg(cam.pitch_a_rad),
-        Deg(cam.pitch_b_rad), cam.static_objects);
+        FormatCm(cam.translation_m.norm()), FormatCm(cam.translation_m.x()), FormatCm(cam.translation_m.y()), FormatCm(cam.translation_m.z()),
+        DegText(std::abs(cam.yaw_rad)), cam.yaw_rad >= 0 ? "counter-clockwise" : "clockwise", DegText(cam.pitch_a_rad),
+        DegText(cam.pitch_b_rad), cam.static_objects);
   else
     text = fmt::format(
         "Too few objects stayed put to measure how the camera moved sideways or turned; from the support planes it "
         "looks {} below the horizon in the first image and {} in the second.\n",
-        Deg(cam.pitch_a_rad), Deg(cam.pitch_b_rad));
+        DegText(cam.pitch_a_rad), DegText(cam.pitch_b_rad));
   for (const ObjectChange& o : change.objects)
     text += fmt::format("Obj {} ({}) in the first image is Obj {} in the second.\n", o.id_a, o.name, o.id_b);
   for (const int id : change.association.disappeared)

@@ -8,12 +8,12 @@
 #include "spatialpin/geometry/rigid3_json.h"
 #include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
+#include "spatialpin/util/units.h"
 
 namespace spatialpin {
 
 namespace {
 
-constexpr double kDegPerRad = 180.0 / M_PI;
 
 nlohmann::json RigidToJson(const Rigid3& t) {
   const Eigen::Quaterniond& q = t.rotation;
@@ -36,14 +36,14 @@ nlohmann::json ObjectToJson(const SceneObject& o) {
                 {"z", ToJson(Eigen::Vector3d(o.Axis(2)))}}},
       {"size_m", ToJson(o.size_m)},
       {"tilt_rad", o.tilt_rad},
-      {"tilt_deg", o.tilt_rad * kDegPerRad},
+      {"tilt_deg", o.tilt_rad * kRadToDeg},
       {"mesh", {{"source", o.mesh_source}, {"path", o.mesh_path}}},
       {"template_match",
        {{"used", tm.used},
         {"view_index", tm.view_index},
         {"view_direction", ToJson(tm.view_direction)},
         {"inplane_rad", tm.inplane_rad},
-        {"inplane_deg", tm.inplane_rad * kDegPerRad},
+        {"inplane_deg", tm.inplane_rad * kRadToDeg},
         {"score", tm.score},
         {"views_scored", tm.views_scored}}},
       {"scale", {{"ratio", o.scale_ratio}, {"iterations", o.scale_iterations}}},
@@ -106,7 +106,7 @@ nlohmann::json SceneToJson(const Scene& scene) {
   j["camera"] = {{"K", ToJson(Eigen::MatrixXd(scene.camera.K()))},
                  {"width", scene.camera.width},
                  {"height", scene.camera.height},
-                 {"fov_v_deg", scene.camera.fy > 0 ? scene.camera.VerticalFov() * kDegPerRad : 0.0}};
+                 {"fov_v_deg", scene.camera.fy > 0 ? scene.camera.VerticalFov() * kRadToDeg : 0.0}};
   j["world_from_camera"] = RigidToJson(scene.world_from_camera);
   j["frame_source"] = scene.frame_source;
   if (scene.support_plane) {

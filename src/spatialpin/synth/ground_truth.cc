@@ -41,11 +41,11 @@
 
 #include "spatialpin/geometry/obb.h"
 #include "spatialpin/util/json_file.h"
+#include "spatialpin/util/units.h"
 
 namespace spatialpin::synth {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 std::string Describe(const SynthObject& o) {
   const char* article = std::string_view("aeiou").find(o.name[0]) != std::string_view::npos ? "an" : "a";

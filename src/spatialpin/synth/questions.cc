@@ -9,11 +9,11 @@
 #include <fmt/format.h>
 
 #include "spatialpin/synth/synth_random.h"
+#include "spatialpin/util/units.h"
 
 namespace spatialpin::synth {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 using Phrasings = std::vector<const char*>;
 
 // A pairwise relation "A <rel> B", true when key(A) > key(B).

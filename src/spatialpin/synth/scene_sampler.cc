@@ -9,14 +9,14 @@
 #include "spatialpin/synth/synth_scene.h"
 #include "spatialpin/geometry/world_frame.h"
 #include "spatialpin/util/error.h"
+#include "spatialpin/util/units.h"
+#include "spatialpin/geometry/heading.h"
 
 namespace spatialpin::synth {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr int kSegments = 32;
 constexpr int kSphereLevel = 3;
-constexpr double kFootprintGapM = 0.005;  // minimum clearance between footprint discs
 constexpr double kImageMarginPx = 2.0;
 constexpr int kObjectTries = 100;
 constexpr int kLayoutTries = 50;
@@ -54,7 +54,6 @@ Placement SamplePlacement(SynthRng& rng, Shape shape) {
   return Placement::kLying;
 }
 
-Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
 
 // Rotation for a placement: upright turns about z; tilted leans by `lean`
 // about a random horizontal axis after the turn; lying turns the shape onto
@@ -62,16 +61,16 @@ Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::Unit
 Eigen::Matrix3d SampleRotation(SynthRng& rng, Placement placement, double& lean) {
   const double yaw = rng.Uniform(-std::numbers::pi, std::numbers::pi);
   switch (placement) {
-    case Placement::kUpright: lean = 0; return Rz(yaw);
+    case Placement::kUpright: lean = 0; return RotationAboutZ(yaw);
     case Placement::kTilted: {
       lean = rng.Uniform(10, 35) * kDeg;
       const double phi = rng.Uniform(-std::numbers::pi, std::numbers::pi);
       const Eigen::Vector3d axis(std::cos(phi), std::sin(phi), 0);
-      return Eigen::AngleAxisd(lean, axis).toRotationMatrix() * Rz(yaw);
+      return Eigen::AngleAxisd(lean, axis).toRotationMatrix() * RotationAboutZ(yaw);
     }
     case Placement::kLying:
       lean = std::numbers::pi / 2;
-      return Rz(yaw) * Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+      return RotationAboutZ(yaw) * Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
   }
   return Eigen::Matrix3d::Identity();
 }
@@ -110,18 +109,6 @@ Camera SampleCamera(SynthRng& rng) {
     c.center = {0, c.distance * std::cos(c.pitch)};
   }
   return c;
-}
-
-bool InsideImage(const TriangleMesh& mesh, const Rigid3& camera_from_object, const PinholeCamera& camera) {
-  for (const auto& v : mesh.vertices) {
-    const Eigen::Vector3d p = camera_from_object * v.cast<double>();
-    if (p.z() < 0.05) return false;
-    const Eigen::Vector2d uv = camera.Project(p);
-    if (uv.x() < kImageMarginPx || uv.y() < kImageMarginPx || uv.x() > camera.width - 1 - kImageMarginPx ||
-        uv.y() > camera.height - 1 - kImageMarginPx)
-      return false;
-  }
-  return true;
 }
 
 // One object of `shape` placed on the table without touching `placed`, fully
@@ -170,6 +157,18 @@ std::optional<SynthObject> PlaceObject(SynthRng& rng, Shape shape, const SynthSc
 }
 
 }  // namespace
+
+bool InsideImage(const TriangleMesh& mesh, const Rigid3& camera_from_object, const PinholeCamera& camera) {
+  for (const auto& v : mesh.vertices) {
+    const Eigen::Vector3d p = camera_from_object * v.cast<double>();
+    if (p.z() < 0.05) return false;
+    const Eigen::Vector2d uv = camera.Project(p);
+    if (uv.x() < kImageMarginPx || uv.y() < kImageMarginPx || uv.x() > camera.width - 1 - kImageMarginPx ||
+        uv.y() > camera.height - 1 - kImageMarginPx)
+      return false;
+  }
+  return true;
+}
 
 SynthScene SampleScene(uint64_t seed, int index, int attempt, const SynthOptions& options) {
   options.Validate();

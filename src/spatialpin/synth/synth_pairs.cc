@@ -9,24 +9,22 @@
 
 #include "spatialpin/synth/questions.h"
 #include "spatialpin/synth/synth_random.h"
+#include "spatialpin/synth/synth_scene.h"
 #include "spatialpin/geometry/world_frame.h"
 #include "spatialpin/util/file_bytes.h"
 #include "spatialpin/geometry/heading.h"
 #include "spatialpin/util/json_file.h"
 #include "spatialpin/util/error.h"
 #include "spatialpin/util/parallel.h"
+#include "spatialpin/util/units.h"
 
 namespace spatialpin::synth {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr uint64_t kChangeStream = 0x6368616e6765ull;  // "change"
 constexpr uint64_t kPairQuestionStream = 0x69727364ull;  // "irsd"
 constexpr int kChangeAttempts = 40;
-constexpr double kFootprintGapM = 0.005;
-constexpr double kImageMarginPx = 2.0;
 constexpr double kMinMoveM = 0.08, kMinMoveRel = 0.1;  // a moved object travels at least max(8 cm, 10 % of the distance)
 // Margins of the yes/no questions (no question hinges on a few mm or degrees).
 constexpr double kDirectionMarginM = 0.03;
@@ -34,7 +32,6 @@ constexpr double kDistanceChangeMarginM = 0.03;
 constexpr double kTiltChangeMarginDeg = 8.0;
 constexpr double kTiltSameBelowDeg = 2.0;
 
-Eigen::Matrix3d Rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
 
 double Signed(SynthRng& rng, double lo, double hi) { return (rng.Chance(0.5) ? 1 : -1) * rng.Uniform(lo, hi); }
 
@@ -47,17 +44,8 @@ bool HasUpAxis(const SynthObject& o) { return o.shape != Shape::kSphere && o.pla
 
 bool AllInView(const SynthScene& s) {
   const Rigid3 camera_from_world = s.world_from_camera.Inverse();
-  for (const auto& o : s.objects) {
-    const Rigid3 camera_from_object = camera_from_world * o.world_from_object;
-    for (const auto& v : o.primitive.mesh.vertices) {
-      const Eigen::Vector3d p = camera_from_object * v.cast<double>();
-      if (p.z() < 0.05) return false;
-      const Eigen::Vector2d uv = s.camera.Project(p);
-      if (uv.x() < kImageMarginPx || uv.y() < kImageMarginPx || uv.x() > s.camera.width - 1 - kImageMarginPx ||
-          uv.y() > s.camera.height - 1 - kImageMarginPx)
-        return false;
-    }
-  }
+  for (const auto& o : s.objects)
+    if (!InsideImage(o.primitive.mesh, camera_from_world * o.world_from_object, s.camera)) return false;
   return true;
 }
 
@@ -113,7 +101,7 @@ std::optional<GeneratedPair> DrawChange(const GeneratedScene& a, SynthRng& rng, 
     const Eigen::Vector2d xy = o.world_from_object.translation.head<2>() + step * Eigen::Vector2d(std::cos(heading), std::sin(heading));
     if ((xy - center).norm() > 2 * sa.distance_m) return std::nullopt;
     Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
-    if (YawObservable(o) && rng.Chance(0.6)) r = Rz(Signed(rng, 15, 40) * kDeg);
+    if (YawObservable(o) && rng.Chance(0.6)) r = RotationAboutZ(Signed(rng, 15, 40) * kDeg);
     if (o.placement == Placement::kUpright && o.shape != Shape::kSphere && rng.Chance(0.35)) {
       const double phi = rng.Uniform(-std::numbers::pi, std::numbers::pi);
       o.lean_rad = rng.Uniform(12, 25) * kDeg;
@@ -135,7 +123,7 @@ std::optional<GeneratedPair> DrawChange(const GeneratedScene& a, SynthRng& rng, 
   from_center.head<2>() *= radial;
   from_center.z() *= height;
   GeneratedPair pair;
-  pair.world_a_from_world_b = Rigid3(Rz(psi), c3 + Rz(psi) * from_center);
+  pair.world_a_from_world_b = Rigid3(RotationAboutZ(psi), c3 + RotationAboutZ(psi) * from_center);
   const Rigid3 world_b_from_world_a = pair.world_a_from_world_b.Inverse();
 
   SynthScene sb = sa;

@@ -17,12 +17,12 @@
 #include "spatialpin/scene/frame.h"
 #include "spatialpin/util/expect_error_test.h"
 #include "spatialpin/util/temp_dir_test.h"
+#include "spatialpin/util/units.h"
 
 namespace spatialpin::synth {
 namespace {
 namespace fs = std::filesystem;
 
-constexpr double kDeg = std::numbers::pi / 180;
 
 SynthOptions PairOptions() {
   SynthOptions o;

@@ -12,6 +12,12 @@
 
 namespace spatialpin::synth {
 
+// Placement rules shared by single scenes and before/after pairs: the least
+// clearance between two objects' footprint discs, and that every vertex of an
+// object is at least 5 cm in front of the camera and 2 px inside the image.
+inline constexpr double kFootprintGapM = 0.005;
+bool InsideImage(const TriangleMesh& mesh, const Rigid3& camera_from_object, const PinholeCamera& camera);
+
 // What `spatialpin synth` may vary. The realism knobs degrade only the written
 // depth and masks; the ground truth stays exact.
 struct SynthOptions {

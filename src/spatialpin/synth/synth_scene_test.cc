@@ -12,11 +12,11 @@
 #include "spatialpin/synth/synth_dataset.h"
 #include "spatialpin/geometry/world_frame.h"
 #include "spatialpin/util/error.h"
+#include "spatialpin/util/units.h"
 
 namespace spatialpin::synth {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180;
 
 SynthOptions SmallOptions() {
   SynthOptions o;

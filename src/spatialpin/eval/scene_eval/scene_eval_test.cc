@@ -13,6 +13,7 @@
 #include "spatialpin/util/json_file.h"
 #include "spatialpin/scene/scene_json.h"
 #include "spatialpin/util/error.h"
+#include "spatialpin/util/units.h"
 
 namespace spatialpin {
 namespace {
@@ -20,7 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-constexpr double kDeg = M_PI / 180;
 
 Eigen::Matrix3d Rot(double deg, const Eigen::Vector3d& axis) {
   return Eigen::AngleAxisd(deg * kDeg, axis.normalized()).toRotationMatrix();
