@@ -1,8 +1,9 @@
 # sp_add_suite_tests(<target> TIMEOUT <s> [ENVIRONMENT <VAR=value>]): one CTest test
 # per GoogleTest suite of <target>, found after each build from
 # `--gtest_list_tests`. A suite per process rather than a test per process:
-# every binary that links LibTorch spends ~0.5 s (1.6 s under ASan) in its
-# static initialisers before the first test, ~3x the suite's own run time.
+# every binary that links LibTorch spends ~0.5 s of CPU (1.6 s under ASan) in
+# LibTorch's static initialisers before its first test, and most tests take
+# less than that.
 set(SP_LIST_SUITES_SCRIPT ${CMAKE_CURRENT_LIST_DIR}/ListSuites.cmake)
 function(sp_add_suite_tests target)
   cmake_parse_arguments(ARG "" "TIMEOUT;ENVIRONMENT" "" ${ARGN})
