@@ -52,7 +52,7 @@ void RegisterEvalSceneCommand(CLI::App& eval) {
 
 void RegisterEvalPerceptionCommand(CLI::App& eval) {
   struct Args {
-    std::string table, src;
+    std::string table, src, masks_out;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = eval.add_subcommand(
@@ -64,12 +64,15 @@ void RegisterEvalPerceptionCommand(CLI::App& eval) {
       ->required()
       ->check(CLI::IsMember({"masks", "lift", "proposals", "sun"}));
   cmd->add_option("src", args->src, "Source folder, e.g. ../shared/data/real/ycbv-scene50-im629")->required();
+  cmd->add_option("--masks-out", args->masks_out,
+                  "sun: write each frame's masks as numbered marks on its image (FRAME_boxes.png, "
+                  "FRAME_proposals.png) into this folder");
   cmd->callback([args] {
     std::string text;
     if (args->table == "masks") text = real::YcbvMaskTable(args->src);
     if (args->table == "lift") text = real::YcbvLiftTable(args->src);
     if (args->table == "proposals") text = real::YcbvProposalTable(args->src);
-    if (args->table == "sun") text = real::SunrgbdTable(args->src);
+    if (args->table == "sun") text = real::SunrgbdTable(args->src, args->masks_out);
     std::printf("%s", text.c_str());
   });
 }

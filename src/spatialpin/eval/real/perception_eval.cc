@@ -16,6 +16,7 @@
 #include "spatialpin/eval/real/ycbv_import.h"
 #include "spatialpin/eval/scene_eval/scene_eval.h"
 #include "spatialpin/eval/segmentation_eval/segmentation_eval.h"
+#include "spatialpin/image/image_io.h"
 #include "spatialpin/models/backends/box_depth_segmenter.h"
 #include "spatialpin/scene/object_proposals.h"
 #include "spatialpin/scene/perception.h"
@@ -248,12 +249,15 @@ std::string YcbvProposalTable(const fs::path& src) {
   return out;
 }
 
-std::string SunrgbdTable(const fs::path& src) {
+std::string SunrgbdTable(const fs::path& src, const fs::path& masks_out) {
   std::vector<ImportedFrame> frames = ImportSunrgbd(src);
   std::string out =
       "| boxes | frames | objects | objects found | sizes n | in [0.5, 2] % | in [0.75, 1.33] % | in [0.9, 1.11] % | "
       "distances n | in [0.5, 2] % | in [0.75, 1.33] % | in [0.9, 1.11] % | all in [0.75, 1.33] % |\n"
       "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  std::string per_object =
+      "\n| boxes | frame | object | true size (sorted) | measured size (sorted) | centre error |\n"
+      "|---|---|---|---:|---:|---:|\n";
   for (int from_proposals = 0; from_proposals < 2; ++from_proposals) {
     RangeCount sizes, distances;
     int objects = 0, found = 0;
@@ -269,6 +273,12 @@ std::string SunrgbdTable(const fs::path& src) {
             if (g.id == o.id) o.box = ProjectedBox(g, *frame.camera);
       }
       Perception(PerceptionOptions{}).Apply(frame);  // rgbd: depth and boxes, no masks
+      if (!masks_out.empty()) {
+        std::vector<cv::Mat> masks;
+        for (const auto& [id, m] : frame.masks) masks.push_back(m);
+        WriteRgb(masks_out / fmt::format("{}_{}.png", f.name, from_proposals ? "proposals" : "boxes"),
+                   DrawNumberedMarks(frame.rgb, masks));
+      }
       const Scene scene = Lift(frame, DepthLiftOptions::Completion::kSupported);
       // Each annotated box's object: its own id, or the nearest unused found
       // object whose centre lies in the box.
@@ -296,6 +306,12 @@ std::string SunrgbdTable(const fs::path& src) {
         found += match[k] != nullptr;
         const auto gt = Sorted(f.boxes[k].size_m);
         const auto pred = match[k] ? Sorted(match[k]->size_m) : std::array<double, 3>{};
+        per_object += fmt::format(
+            "| {} | {} | {} | {:.2f} × {:.2f} × {:.2f} m | {} | {} |\n", from_proposals ? "proposals" : "3D-box projections",
+            f.name, f.boxes[k].name, gt[0], gt[1], gt[2],
+            match[k] ? fmt::format("{:.2f} × {:.2f} × {:.2f} m", pred[0], pred[1], pred[2]) : std::string("not found"),
+            match[k] ? fmt::format("{:.0f} cm", kCm * (CameraCentre(scene, *match[k]) - f.boxes[k].camera_from_box.translation).norm())
+                     : std::string("–"));
         for (int a = 0; a < 3; ++a)
           sizes.Add(match[k] ? std::optional<double>(pred[a] / gt[a]) : std::nullopt);
         for (std::size_t l = k + 1; l < f.boxes.size(); ++l) {
@@ -314,7 +330,7 @@ std::string SunrgbdTable(const fs::path& src) {
                        from_proposals ? "proposals (no boxes)" : "3D-box projections, rgbd", frames.size(), objects,
                        found, sizes.Cells(), distances.Cells(), all.n ? 100.0 * all.in133 / all.n : 0.0);
   }
-  return out;
+  return out + per_object;
 }
 
 }  // namespace spatialpin::real

@@ -32,7 +32,9 @@ std::string YcbvProposalTable(const std::filesystem::path& ycbv_src);
 //   the annotated boxes' projections (rgbd segmenter) and from proposals
 //   (each annotated box matched to the nearest unmatched found object whose
 //   centre lies in it); a failed or unmatched object's figures count as out
-//   of range.
-std::string SunrgbdTable(const std::filesystem::path& sunrgbd_src);
+//   of range. Then a row per annotated object. With `masks_out`, each frame's
+//   masks are written there as numbered marks (FRAME_boxes.png,
+//   FRAME_proposals.png).
+std::string SunrgbdTable(const std::filesystem::path& sunrgbd_src, const std::filesystem::path& masks_out = {});
 
 }  // namespace spatialpin::real

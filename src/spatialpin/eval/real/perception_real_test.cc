@@ -4,6 +4,7 @@
 // README's "Real RGB-D perception" tables, so a regression fails them.
 #include <filesystem>
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -71,12 +72,24 @@ TEST(PerceptionReal, DepthLiftFromLooseBoxesMeasuresSizesWithin10Percent) {
 TEST(PerceptionReal, SunrgbdSizesAndDistancesFromBoxes) {
   const fs::path sun = Ycbv().parent_path() / "sunrgbd-4frames";
   if (!fs::exists(sun)) GTEST_SKIP() << sun << " is absent (../shared is not part of a user's clone)";
-  const std::string table = real::SunrgbdTable(sun);
+  const fs::path marks = fs::path(::testing::TempDir()) / "sun_masks";
+  fs::remove_all(marks);
+  fs::create_directories(marks);
+  const std::string table = real::SunrgbdTable(sun, marks);
   const std::size_t row = table.find("| 3D-box projections, rgbd |");
   ASSERT_NE(row, std::string::npos) << table;
   const std::string line = table.substr(row, table.find('\n', row) - row);
   const std::size_t last = line.rfind('|', line.size() - 2);
   EXPECT_GT(std::stod(line.substr(last + 1)), 60.0) << table;
+  // A row per annotated object and source, and each frame's marks image.
+  std::size_t rows = 0;
+  for (std::size_t at = table.find("\n| 3D-box projections | sunrgbd_"); at != std::string::npos;
+       at = table.find("\n| 3D-box projections | sunrgbd_", at + 1))
+    ++rows;
+  EXPECT_EQ(rows, 17u) << table;
+  for (const char* frame : {"sunrgbd_000001", "sunrgbd_000004"})
+    for (const char* source : {"boxes", "proposals"})
+      EXPECT_TRUE(fs::exists(marks / fmt::format("{}_{}.png", frame, source))) << frame << " " << source;
 }
 
 }  // namespace
