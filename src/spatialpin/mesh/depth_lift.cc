@@ -61,6 +61,50 @@ SurfacePieces DepthConnectedPieces(const cv::Mat& mask, const cv::Rect& box, con
   return p;
 }
 
+// What stands against a wall or another surface reaches back to it: the
+// sensor sees that surface around the object's silhouette, a little behind
+// its visible part. The depth (camera z) of the surface seen just outside
+// the mask, above the support plane and behind the object's farthest visible
+// point, when it lies within the object's own visible width behind its
+// front; 0 when there is none (the object stands free).
+double BackgroundDepthBehind(const PinholeCamera& camera, const cv::Mat& mask, const cv::Rect& box, const cv::Mat& depth_m,
+                             const std::vector<Eigen::Vector3d>& visible, const Eigen::Vector3d& up, double offset,
+                             const DepthLiftOptions& opt) {
+  if (opt.back_reach_per_width <= 0 || visible.empty()) return 0;
+  double near = 1e9, far = 0;
+  Eigen::Vector3d lo = visible.front(), hi = visible.front();
+  for (const Eigen::Vector3d& p : visible) {
+    near = std::min(near, p.z()), far = std::max(far, p.z());
+    lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  }
+  const double width = std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  const int inner_px = 3, outer_px = std::max(6, int(std::lround(opt.back_ring_fraction * std::max(box.width, box.height))));
+  cv::Mat ring_outer, ring_inner;
+  cv::dilate(mask, ring_outer, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * outer_px + 1, 2 * outer_px + 1}));
+  cv::dilate(mask, ring_inner, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * inner_px + 1, 2 * inner_px + 1}));
+  const cv::Mat ring = ring_outer & ~ring_inner;
+  std::vector<double> behind;
+  int around = 0, beyond = 0;
+  for (int v = 0; v < ring.rows; ++v)
+    for (int u = 0; u < ring.cols; ++u) {
+      if (!ring.at<uint8_t>(v, u)) continue;
+      const float z = depth_m.at<float>(v, u);
+      if (!(z > 0)) continue;
+      const Eigen::Vector3d q = camera.BackProject({double(u), double(v)}, z);
+      if (up.dot(q) + offset < opt.back_min_height_m) continue;  // the floor or the table
+      if (z <= near) continue;  // an occluder, not what the object stands against
+      ++around;
+      if (z <= far + std::max(kStepAbsM, kStepRel * z)) continue;  // beside it, or its own
+      ++beyond;
+      if (z <= near + opt.back_reach_per_width * width) behind.push_back(z);
+    }
+  // That surface must make up much of the surroundings, and most of what is
+  // seen beyond the object, or it shows past the object's edge only here and
+  // there (a doorway, a window).
+  if (behind.empty() || behind.size() < opt.back_min_share * around || 2 * behind.size() < std::size_t(beyond)) return 0;
+  return Median(behind);
+}
+
 }  // namespace
 
 TriangleMesh DepthLift(const PinholeCamera& camera, const cv::Mat& mask, const cv::Mat& depth_m,
@@ -173,10 +217,17 @@ TriangleMesh DepthLift(const PinholeCamera& camera, const cv::Mat& mask, const c
 
   std::vector<Eigen::Vector3d> points = surface;
   points.insert(points.end(), rim.begin(), rim.end());
-  const size_t n = points.size();
   if (opt.completion == DepthLiftOptions::Completion::kSupported && opt.support_plane_camera) {
     const Eigen::Vector3d up = opt.support_plane_camera->head<3>();
     const double offset = opt.support_plane_camera->w();
+    // The object continues, hidden behind what is seen of it, to the surface
+    // it stands against: each visible point moved back along the line of
+    // sight to its centre (a prism, as wide as its front).
+    const double back = BackgroundDepthBehind(camera, inner, box, depth_m, points, up, offset, opt);
+    const Eigen::Vector3d sight = center / center.z();
+    for (std::size_t i = 0, visible = points.size(); back > 0 && i < visible; ++i)
+      if (points[i].z() < back) points.push_back(points[i] + (back - points[i].z()) * sight);
+    const size_t n = points.size();
     // The sensor saw nothing in front of q when the ray to q meets the
     // surface at or before it, or has no depth, or leaves the image.
     auto hidden = [&](const Eigen::Vector3d& q) {
@@ -187,9 +238,35 @@ TriangleMesh DepthLift(const PinholeCamera& camera, const cv::Mat& mask, const c
       const float d = depth_m.at<float>(v, u);
       return !(d > 0) || d <= q.z() + std::max(opt.outlier_floor_m / 3.0, 0.02 * q.z());
     };
-    // Resting on the plane: the column under a point, if hidden all the way.
+    cv::Mat silhouette;
+    if (!opt.silhouette.empty()) {
+      if (opt.silhouette.size() != mask.size() || opt.silhouette.type() != CV_8UC1)
+        throw Error("depth-lift: the silhouette must be CV_8U of the mask's size");
+      cv::dilate(opt.silhouette | mask, silhouette, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+    }
+    // How far down a point's column stays inside the silhouette.
+    auto silhouette_drop = [&](const Eigen::Vector3d& p, double height) {
+      if (silhouette.empty()) return height;
+      const int steps = std::clamp(int(std::ceil(height / 0.02)), 4, 200);
+      for (int i = 1; i <= steps; ++i) {
+        const Eigen::Vector3d q = p - (height * i / steps) * up;
+        if (q.z() <= 0) return height * (i - 1) / steps;
+        const Eigen::Vector2d uv = camera.Project(q);
+        const int u = static_cast<int>(std::lround(uv.x())), v = static_cast<int>(std::lround(uv.y()));
+        if (u < 0 || v < 0 || u >= depth_m.cols || v >= depth_m.rows) return height;  // it leaves the image
+        if (!silhouette.at<uint8_t>(v, u)) return height * (i - 1) / steps;
+      }
+      return height;
+    };
+    // Resting on the plane: the column under a point, if hidden all the way,
+    // unless the silhouette ends well above the plane.
     auto drop = [&](const Eigen::Vector3d& p) {
-      const double height = up.dot(p) + offset;
+      const double to_plane = up.dot(p) + offset;
+      double height = silhouette_drop(p, to_plane);
+      // A silhouette that ends just above the plane ends at its contact (the
+      // mask misses the foot by a few pixels); one that ends high above it
+      // rests on something else.
+      if (to_plane - height <= std::max(0.05, 0.5 * height)) height = to_plane;
       if (height <= 0) return;
       for (double t : {0.25, 0.5, 0.75, 1.0})
         if (!hidden(p - t * height * up)) return;
@@ -204,7 +281,7 @@ TriangleMesh DepthLift(const PinholeCamera& camera, const cv::Mat& mask, const c
       drop(mirrored);
     }
   } else {
-    for (size_t i = 0; i < n; ++i) points.push_back(2.0 * center - points[i]);
+    for (size_t i = 0, n = points.size(); i < n; ++i) points.push_back(2.0 * center - points[i]);
   }
   if (opt.support_plane_camera) {
     const Eigen::Vector3d normal = opt.support_plane_camera->head<3>();

@@ -22,6 +22,12 @@ struct DepthLiftOptions {
   // side, offset): completed points that fall below it are moved onto it, as
   // nothing of a resting object is under the table.
   std::optional<Eigen::Vector4d> support_plane_camera;
+  // The object's whole silhouette (the occlusion-free mask, CV_8U, the depth's
+  // size), when known: a point dropped toward the plane stops where the
+  // silhouette ends below it, if that is well above the plane (a lamp on a
+  // night stand ends at the stand's top, not on the floor behind it); one
+  // ending just above the plane ends at the contact. Empty: no bound.
+  cv::Mat silhouette;
   // How the hidden side is completed (chosen by the measured size error on
   // real frames, README "Real RGB-D perception"):
   //   kCentral: central symmetry about the rim centre, clamped to the plane;
@@ -32,6 +38,17 @@ struct DepthLiftOptions {
   //     past it, nothing is there. Without a plane it is kCentral. (Mirroring
   //     about the vertical axis instead measured worse: a leaning box is
   //     centrally symmetric, not mirror symmetric about the vertical.)
+  // kSupported also extends the object back to the surface seen around it
+  // (a wall, a headboard: the night stand against it) when that lies within
+  // back_reach_per_width of the object's visible width behind its front and
+  // makes up back_min_share of its surroundings (a ring back_ring_fraction of
+  // the mask's size outside it, above the plane by back_min_height_m, not
+  // nearer than the object) and most of what is seen beyond it. 0 reach:
+  // never.
+  double back_reach_per_width = 1.0;
+  double back_min_share = 0.4;
+  double back_min_height_m = 0.05;
+  double back_ring_fraction = 0.05;
   enum class Completion { kCentral, kSupported };
   Completion completion = Completion::kSupported;
 };

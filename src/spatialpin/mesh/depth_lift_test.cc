@@ -63,6 +63,83 @@ TEST(DepthLift, SphereRimIsExtrapolatedToItsSilhouette) {
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(hi[a] - lo[a], 2 * r, 0.25 * r) << a;
 }
 
+// A room seen by a camera 0.5 m above its floor, looking level: boxes
+// standing on the floor (camera y is down, so an object's height runs
+// along -y), rendered with their ids.
+struct Room {
+  PinholeCamera camera = PinholeCamera::FromVerticalFov(0.9, 320, 240);
+  std::vector<Primitive> boxes;
+  std::vector<Sim3> poses;
+  // w along x, d along z (away from the camera), h up; bottom at
+  // `floor_height`. Round: an upright cylinder of diameter w (= d).
+  void Add(double w, double d, double h, const Eigen::Vector3d& front_centre, double floor_height = 0,
+           bool round = false) {
+    boxes.push_back(round ? MakeCylinder(w / 2, h) : MakeBox(w, d, h));
+    const Eigen::Quaterniond z_up(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));
+    poses.emplace_back(1.0, z_up, Eigen::Vector3d(front_centre.x(), 0.5 - floor_height - h / 2, front_centre.z() + d / 2));
+  }
+  Room() {
+    floor = MakeBox(8, 8, 0.02);
+    floor_pose = Sim3(1.0, Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX())), {0, 0.51, 4});
+  }
+  Primitive floor;
+  Sim3 floor_pose;
+  RenderResult Draw() const {
+    std::vector<RenderItem> items;
+    for (std::size_t i = 0; i < boxes.size(); ++i) items.push_back({&boxes[i].mesh, poses[i], int(i)});
+    items.push_back({&floor.mesh, floor_pose, int(boxes.size())});
+    RenderLayers layers;
+    layers.depth = layers.ids = true;
+    return Render(items, camera, layers);
+  }
+  static DepthLiftOptions Options() {
+    DepthLiftOptions o;
+    o.support_plane_camera = Eigen::Vector4d(0, -1, 0, 0.5);  // height = 0.5 - y
+    return o;
+  }
+};
+
+double Extent(const TriangleMesh& m, int axis) {
+  const auto [lo, hi] = m.Bounds();
+  return hi[axis] - lo[axis];
+}
+
+TEST(DepthLift, ObjectAgainstAWallReachesBackToIt) {
+  // A night stand's front is all the sensor sees of it; the wall shows all
+  // around it 0.45 m behind, within its width: it stands against the wall.
+  Room against;
+  against.Add(0.6, 0.45, 0.6, {0.2, 0, 2.55});
+  against.Add(8, 0.1, 3, {0, 0, 3.0});
+  const RenderResult r = against.Draw();
+  const TriangleMesh m = DepthLift(against.camera, r.ids == 0, r.depth, Room::Options());
+  EXPECT_NEAR(Extent(m, 2), 0.45, 0.04);
+  EXPECT_NEAR(Extent(m, 1), 0.6, 0.04);
+
+  // A round stool 2 m in front of the wall (over three widths) stands free:
+  // it is completed as itself (at most its diameter deep), not stretched
+  // back to the wall.
+  Room free_standing;
+  free_standing.Add(0.6, 0.6, 0.45, {0.2, 0, 2.55}, 0, true);
+  free_standing.Add(8, 0.1, 3, {0, 0, 4.55});
+  const RenderResult f = free_standing.Draw();
+  EXPECT_LT(Extent(DepthLift(free_standing.camera, f.ids == 0, f.depth, Room::Options()), 2), 0.65);
+}
+
+TEST(DepthLift, SilhouetteEndingAboveThePlaneStopsTheDrop) {
+  // A round lamp shade on a night stand whose top the camera cannot see: below the
+  // shade the stand's front hides everything down to the floor, but the
+  // shade's silhouette ends at the stand's top, so the lamp does too.
+  Room room;
+  room.Add(0.6, 0.45, 0.6, {0.0, 0, 2.55});
+  room.Add(0.3, 0.3, 0.25, {0.0, 0, 2.625}, 0.6, true);
+  const RenderResult r = room.Draw();
+  const cv::Mat lamp = r.ids == 1;
+  EXPECT_GT(Extent(DepthLift(room.camera, lamp, r.depth, Room::Options()), 1), 0.7);  // down to the floor
+  DepthLiftOptions bounded = Room::Options();
+  bounded.silhouette = lamp;
+  EXPECT_NEAR(Extent(DepthLift(room.camera, lamp, r.depth, bounded), 1), 0.25, 0.04);
+}
+
 TEST(DepthLift, TooFewPixelsIsAnError) {
   const PinholeCamera camera = PinholeCamera::FromVerticalFov(0.9, 64, 48);
   cv::Mat mask = cv::Mat::zeros(48, 64, CV_8U), depth = cv::Mat::zeros(48, 64, CV_32F);

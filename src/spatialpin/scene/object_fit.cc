@@ -154,7 +154,9 @@ ScaleCalibration CalibrateScale(const TriangleMesh& triangles, Sim3& camera_from
   for (int i = 0; i < opt.max_scale_iterations; ++i) {
     const double rendered = ContourArcLength(RenderInRoi(roi, mesh, camera_from_object, false).mask);
     if (rendered <= 0 || target <= 0) break;
-    const double ratio = target / rendered;
+    double ratio = target / rendered;
+    if (opt.max_scale_ratio > 0)
+      ratio = std::clamp(out.ratio * ratio, 1 / opt.max_scale_ratio, opt.max_scale_ratio) / out.ratio;
     if (std::abs(ratio - 1.0) <= opt.scale_tolerance) break;
     camera_from_object.scale *= ratio;
     out.ratio *= ratio;

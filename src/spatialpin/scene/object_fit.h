@@ -36,6 +36,9 @@ struct FitOptions {
   bool refine_pose = true;       // local search of rotation and translation against mask and depth
   int max_scale_iterations = 10; // the paper calibrates once; we repeat until within tolerance
   double scale_tolerance = 0.01;
+  // The calibrated scale stays within [1 / max_scale_ratio, max_scale_ratio]
+  // of the initial one (0: unbounded).
+  double max_scale_ratio = 0;
   int roi_px = 160;              // ROI side for the refinement renders
   int refine_hypotheses = 3;
 };

@@ -104,8 +104,13 @@ void ReconstructObject(const Frame& frame, const Scene& scene, const Reconstruct
     // Calibrating a hull against the very mask it was lifted from only
     // measures the outline's raggedness; with an occlusion-free mask beside
     // the visible one it grows the hull over the hidden parts.
+    // The hull's visible part is measured, so growing it more than twofold
+    // means the occlusion-free mask took in something else (a wall, a
+    // neighbour); on the real frames an unbounded growth reached 3.6x.
     if (!masks.visible.empty() && opt.fit.max_scale_iterations > 0) {
-      const ScaleCalibration cal = CalibrateScale(mesh, camera_from_object, obs, opt.fit);
+      FitOptions fit = opt.fit;
+      if (fit.max_scale_ratio <= 0) fit.max_scale_ratio = 2.0;
+      const ScaleCalibration cal = CalibrateScale(mesh, camera_from_object, obs, fit);
       obj.scale_ratio = cal.ratio;
       obj.scale_iterations = cal.iterations;
     }

@@ -12,6 +12,7 @@ namespace spatialpin {
 Reconstruction DepthLiftReconstructor::Reconstruct(const ReconstructionInput& input) const {
   DepthLiftOptions lift = options_;
   if (input.support_plane_camera) lift.support_plane_camera = input.support_plane_camera;
+  if (!input.visible_mask.empty()) lift.silhouette = input.mask;
   return {DepthLift(input.camera, input.visible_mask.empty() ? input.mask : input.visible_mask, input.depth_m, lift),
           true, "depth-lift"};
 }
