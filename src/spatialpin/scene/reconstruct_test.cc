@@ -124,6 +124,10 @@ TEST_F(SyntheticFrame, DepthLiftWithoutMeshes) {
     EXPECT_EQ(o.mesh_source, "depth-lift");
     EXPECT_FALSE(o.template_match.used);
     EXPECT_LT((o.Center() - objects_[i].world_from_object.translation).norm(), 0.03) << "object " << o.id;
+    // Resting upright, the hull keeps an upright box: its height is the
+    // object's, not a diagonal of a box leaning with the hull's facets.
+    EXPECT_LT(o.tilt_rad, 1e-6) << "object " << o.id;
+    EXPECT_NEAR(o.size_m.z(), objects_[i].shape.extents.z(), 0.15 * objects_[i].shape.extents.z()) << "object " << o.id;
   }
 }
 

@@ -80,7 +80,7 @@ TEST(PerceptionReal, SunrgbdSizesAndDistancesFromBoxes) {
   ASSERT_NE(row, std::string::npos) << table;
   const std::string line = table.substr(row, table.find('\n', row) - row);
   const std::size_t last = line.rfind('|', line.size() - 2);
-  EXPECT_GT(std::stod(line.substr(last + 1)), 66.0) << table;
+  EXPECT_GT(std::stod(line.substr(last + 1)), 70.0) << table;
   // A row per annotated object and source, and each frame's marks image.
   std::size_t rows = 0;
   for (std::size_t at = table.find("\n| 3D-box projections | sunrgbd_"); at != std::string::npos;
