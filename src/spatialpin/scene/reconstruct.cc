@@ -114,13 +114,14 @@ void ReconstructObject(const Frame& frame, const Scene& scene, const Reconstruct
     obj.placement_depth_m = p.depth_m;
     // Calibrating a hull against the very mask it was lifted from only
     // measures the outline's raggedness; with an occlusion-free mask beside
-    // the visible one it grows the hull over the hidden parts.
-    // The hull's visible part is measured, so growing it more than twofold
-    // means the occlusion-free mask took in something else (a wall, a
-    // neighbour); on the real frames an unbounded growth reached 3.6x.
+    // the visible one it grows the hull over the hidden parts. The visible
+    // part is measured, though, so growing it more than twofold means the
+    // occlusion-free mask took in something else (a wall, a neighbour); on
+    // the real frames an unbounded growth reached 3.6x.
     if (!masks.visible.empty() && opt.fit.max_scale_iterations > 0) {
+      constexpr double kHullMaxScaleRatio = 2.0;
       FitOptions fit = opt.fit;
-      if (fit.max_scale_ratio <= 0) fit.max_scale_ratio = 2.0;
+      if (fit.max_scale_ratio <= 0) fit.max_scale_ratio = kHullMaxScaleRatio;
       const ScaleCalibration cal = CalibrateScale(mesh, camera_from_object, obs, fit);
       obj.scale_ratio = cal.ratio;
       obj.scale_iterations = cal.iterations;
