@@ -117,4 +117,46 @@ PlaneFit FitPlaneRansac(const std::vector<Eigen::Vector3d>& points, const PlaneF
   return fit;
 }
 
+namespace {
+constexpr double kSlabBands = 3.0;
+constexpr double kSlabPerDepth = 0.02;
+// A later plane must be large too: a plane through scattered clutter can
+// face any way.
+constexpr double kMinShareOfLargest = 0.05;
+}  // namespace
+
+PlaneFit FitSupportPlaneRansac(const std::vector<Eigen::Vector3d>& points, const PlaneFitOptions& options,
+                               int max_planes) {
+  PlaneFitOptions o = options;
+  o.orient_toward = Eigen::Vector3d::Zero();
+  std::vector<std::size_t> left(points.size());
+  for (std::size_t i = 0; i < left.size(); ++i) left[i] = i;
+  std::optional<PlaneFit> largest;
+  for (int k = 0; k < std::max(1, max_planes); ++k) {
+    std::vector<Eigen::Vector3d> rest;
+    for (std::size_t i : left) rest.push_back(points[i]);
+    o.seed = options.seed + k;
+    PlaneFit fit;
+    try {
+      fit = FitPlaneRansac(rest, o);
+    } catch (const Error&) {
+      if (!largest) throw;
+      break;
+    }
+    for (std::size_t& i : fit.inliers) i = left[i];
+    if (largest && fit.inliers.size() < kMinShareOfLargest * largest->inliers.size()) break;
+    if (FacesUpInImage(fit.plane.normal)) return fit;
+    // A depth sensor's noise grows with distance: a far wall is a slab thicker
+    // than the inlier band, and its next slab is no new plane.
+    const Plane found = fit.plane;
+    if (!largest) largest = std::move(fit);
+    std::erase_if(left, [&](std::size_t i) {
+      return std::abs(found.SignedDistance(points[i])) <=
+             std::max(kSlabBands * options.threshold_m, kSlabPerDepth * std::abs(points[i].z()));
+    });
+    if (left.size() < 3) break;
+  }
+  return *largest;
+}
+
 }  // namespace spatialpin

@@ -54,4 +54,21 @@ Plane FitPlaneLeastSquares(const std::vector<Eigen::Vector3d>& points);
 // plane gathers enough inliers.
 PlaneFit FitPlaneRansac(const std::vector<Eigen::Vector3d>& points, const PlaneFitOptions& options = {});
 
+// A floor or table seen from above the horizon: its camera-facing normal
+// points up in the image (camera y is down).
+inline bool FacesUpInImage(const Eigen::Vector3d& camera_facing_normal) { return camera_facing_normal.y() < -0.5; }
+
+// The plane things stand on, in camera coordinates with the camera at the
+// origin. Indoors several large planes are usual (floor, walls, a table),
+// and a wall often holds more points than the floor in front of it: planes
+// are fitted one after another on what the earlier ones left (up to
+// `max_planes`, seeds options.seed + k, each taking a slab as thick as the
+// sensor's noise), and the first one that faces up in the image wins, else
+// the first, largest one (a table seen straight from above). Planes with
+// under 5 % of the largest one's inliers do not count. Its normal faces
+// the camera and its inliers index `points`.
+// Throws spatialpin::Error like FitPlaneRansac when not even one plane fits.
+PlaneFit FitSupportPlaneRansac(const std::vector<Eigen::Vector3d>& points, const PlaneFitOptions& options = {},
+                               int max_planes = 5);
+
 }  // namespace spatialpin

@@ -87,6 +87,38 @@ TEST(PlaneFit, LeastSquaresIsExactOnPlanarPoints) {
   EXPECT_NEAR(plane.SignedDistance(plane.Project(Eigen::Vector3d(3, 3, 3))), 0.0, 1e-12);
 }
 
+// A camera 1.2 m above the floor (camera y points down) faces a wall 3.5 m
+// away that holds most points, and the wall's depth noise (3 cm, a Kinect's
+// at that range) is thicker than the 1 cm inlier band: RANSAC alone returns
+// slab after slab of the wall (SUN RGB-D frame 2 did five times).
+TEST(PlaneFit, SupportPlaneIsTheFloorNotTheLargerWallBehindIt) {
+  std::vector<Eigen::Vector3d> points = NoisyPlane(Eigen::Vector3d::UnitZ(), {0, 0, 3.5}, 20000, 0.03, 0.0, 5);
+  const std::size_t first_floor = points.size();
+  for (const Eigen::Vector3d& p : NoisyPlane(Eigen::Vector3d::UnitY(), {0, 1.2, 2.0}, 1500, 0.003, 0.0, 6))
+    points.push_back(p);
+  PlaneFitOptions options;
+  options.threshold_m = 0.01;
+  options.seed = 3;
+  ASSERT_GT(std::abs(FitPlaneRansac(points, options).plane.normal.z()), 0.99);  // the wall is the largest
+  const PlaneFit fit = FitSupportPlaneRansac(points, options);
+  EXPECT_LT(AngleDeg(fit.plane.normal, -Eigen::Vector3d::UnitY()), 1.0);  // up, toward the camera
+  EXPECT_NEAR(fit.plane.offset, 1.2, 0.01);
+  EXPECT_GT(fit.inliers.size(), 1400u);
+  for (std::size_t i : fit.inliers) ASSERT_GE(i, first_floor) << "the inliers index the input";
+}
+
+// Seen straight from above, a table faces the camera, not up in the image:
+// the largest plane is the support.
+TEST(PlaneFit, SupportPlaneSeenFromAboveIsTheLargest) {
+  std::vector<Eigen::Vector3d> points = NoisyPlane(Eigen::Vector3d::UnitZ(), {0, 0, 1.0}, 3000, 0.002, 0.2, 8);
+  PlaneFitOptions options;
+  options.threshold_m = 0.006;
+  const PlaneFit fit = FitSupportPlaneRansac(points, options);
+  EXPECT_LT(AngleDeg(fit.plane.normal, -Eigen::Vector3d::UnitZ()), 0.5);
+  EXPECT_NEAR(fit.plane.offset, 1.0, 0.005);
+  EXPECT_THROW(FitSupportPlaneRansac({{0, 0, 1}, {1, 0, 1}}, options), Error);
+}
+
 TEST(PlaneFit, BadInputIsAClearError) {
   const std::vector<Eigen::Vector3d> two = {{0, 0, 0}, {1, 0, 0}};
   EXPECT_THROW(FitPlaneRansac(two), Error);

@@ -11,37 +11,6 @@
 namespace spatialpin {
 namespace {
 
-// Several large planes are usual indoors (floor, walls, table). The support
-// plane is the first one found whose camera-facing normal points up in the
-// image (n.y < -0.5: a floor or table seen from above the horizon), else the
-// largest one (e.g. a table seen straight from above).
-std::optional<PlaneFit> FindSupportPlane(std::vector<Eigen::Vector3d> points, const CoarseSceneOptions& opt,
-                                        std::uint64_t seed) {
-  std::optional<PlaneFit> largest;
-  for (int attempt = 0; attempt < 5 && points.size() >= 50; ++attempt) {
-    PlaneFitOptions po;
-    po.threshold_m = opt.plane_threshold_m;
-    po.seed = seed + attempt;
-    po.min_inlier_fraction = 0.05;
-    po.orient_toward = Eigen::Vector3d::Zero();
-    PlaneFit fit;
-    try {
-      fit = FitPlaneRansac(points, po);
-    } catch (const Error&) {
-      break;
-    }
-    if (fit.plane.normal.y() < -0.5) return fit;
-    if (!largest) largest = fit;
-    std::vector<Eigen::Vector3d> rest;
-    std::vector<bool> inlier(points.size(), false);
-    for (size_t i : fit.inliers) inlier[i] = true;
-    for (size_t i = 0; i < points.size(); ++i)
-      if (!inlier[i]) rest.push_back(points[i]);
-    points = std::move(rest);
-  }
-  return largest;
-}
-
 double Percentile(std::vector<double>& v, double q) {
   const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1)));
   std::nth_element(v.begin(), v.begin() + k, v.end());
@@ -90,16 +59,24 @@ void SetWorldFrame(CoarseScene& out, const Rigid3& world_from_camera, std::strin
   }
 }
 
-// A floor or table seen from above the horizon: its normal points up in the image.
-bool FacesUpInImage(const SupportPlane& plane) { return plane.up_camera.y() < -0.5; }
-
 }  // namespace
 
 CoarseScene EstimateCoarseScene(const cv::Mat& depth_m, const PinholeCamera& camera, const cv::Mat& objects_mask,
                                 const CoarseSceneOptions& opt, std::uint64_t seed) {
   const ScenePoints points = BackProjectScene(depth_m, camera, objects_mask, opt.stride_px);
   CoarseScene out;
-  const std::optional<PlaneFit> plane = FindSupportPlane(points.background, opt, seed);
+  std::optional<PlaneFit> plane;
+  if (points.background.size() >= 50) {
+    PlaneFitOptions po;
+    po.threshold_m = opt.plane_threshold_m;
+    po.seed = seed;
+    po.min_inlier_fraction = 0.05;
+    try {
+      plane = FitSupportPlaneRansac(points.background, po);
+    } catch (const Error&) {
+      // no plane: the frame falls back on the shot angle
+    }
+  }
   if (plane) {
     SupportPlane sp;
     sp.up_camera = plane->plane.normal;
@@ -122,7 +99,7 @@ CoarseScene ApplyShotAngle(const CoarseScene& cs, ShotAngle angle, const cv::Mat
                            const PinholeCamera& camera, const CoarseSceneOptions& opt) {
   const std::string said = ToString(angle);
   CoarseScene out = cs;
-  if (cs.support_plane && FacesUpInImage(*cs.support_plane)) {
+  if (cs.support_plane && FacesUpInImage(cs.support_plane->up_camera)) {
     out.frame_source = "support-plane (shot angle: " + said + ")";
     return out;
   }

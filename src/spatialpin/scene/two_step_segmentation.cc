@@ -15,6 +15,12 @@
 namespace spatialpin {
 namespace {
 
+// The surroundings of a depth hole: a ring this wide, its far quantile and a
+// margin for the sensor's noise at that depth.
+constexpr int kRingPx = 5;
+constexpr double kRingFarQuantile = 0.9;
+constexpr float kRingMargin = 0.05f;
+
 // Depth where the ray through (u, v) meets the plane, 0 when it misses.
 float PlaneDepth(const PinholeCamera& camera, const Plane& plane, int u, int v) {
   const Eigen::Vector3d ray = camera.BackProject({double(u), double(v)}, 1.0);  // z = 1
@@ -84,9 +90,35 @@ void CheckInput(const TwoStepInput& input) {
 
 cv::Mat PlaneFillDepth(const cv::Mat& depth_m, const cv::Mat& mask, const PinholeCamera& camera, const Plane& plane) {
   cv::Mat out = depth_m.clone();
+  // In a room the floor ends at the walls: where its ray runs on beyond the
+  // farthest surface seen around the hole, something nearer (a wall) hides
+  // it, and which depth that has is unknown.
+  cv::Mat holes;
+  const int n = cv::connectedComponents(mask, holes, 8, CV_32S);
+  std::vector<std::vector<float>> ring(n);
+  const cv::Mat around = Dilated(mask, kRingPx) & ~mask & (depth_m > 0);
+  cv::Mat nearest_hole, distance;
+  cv::distanceTransform(~mask, distance, nearest_hole, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
+  std::vector<int> hole_of_label(mask.total() + 1, 0);
+  for (int v = 0; v < mask.rows; ++v)
+    for (int u = 0; u < mask.cols; ++u)
+      if (mask.at<uchar>(v, u)) hole_of_label[nearest_hole.at<int>(v, u)] = holes.at<int>(v, u);
+  for (int v = 0; v < mask.rows; ++v)
+    for (int u = 0; u < mask.cols; ++u)
+      if (around.at<uchar>(v, u)) ring[hole_of_label[nearest_hole.at<int>(v, u)]].push_back(depth_m.at<float>(v, u));
+  std::vector<float> farthest(n, 0.0f);
+  for (int k = 1; k < n; ++k) {
+    if (ring[k].empty()) continue;
+    const auto q = ring[k].begin() + std::ptrdiff_t(kRingFarQuantile * (ring[k].size() - 1));
+    std::nth_element(ring[k].begin(), q, ring[k].end());
+    farthest[k] = *q * (1.0f + kRingMargin);
+  }
   for (int v = 0; v < out.rows; ++v) {
     for (int u = 0; u < out.cols; ++u) {
-      if (mask.at<uchar>(v, u)) out.at<float>(v, u) = PlaneDepth(camera, plane, u, v);
+      if (!mask.at<uchar>(v, u)) continue;
+      const float z = PlaneDepth(camera, plane, u, v);
+      const float limit = farthest[holes.at<int>(v, u)];
+      out.at<float>(v, u) = limit > 0 && z > limit ? 0.0f : z;
     }
   }
   return out;

@@ -62,8 +62,11 @@ struct TwoStepResult {
 // Depth inpainting. The classical inpainters are image-only, so depth is
 // filled geometrically:
 //  - PlaneFillDepth: each masked pixel takes the depth where its ray meets
-//    the support plane (0 when the ray misses it) — what lies behind removed
-//    objects is the table. Used for the background depth.
+//    the support plane — what lies behind removed objects is the table or
+//    floor. It is 0 (unknown) when the ray misses the plane or meets it
+//    beyond the farthest surface seen around the hole (above the 90th
+//    percentile of the depths in a 5 px ring, plus 5 %): a wall stands there,
+//    at a depth nobody saw. Used for the background depth.
 //  - ContinueObjectDepth: in the region an object's occluders covered, the
 //    object's silhouette is continued (its 0/1 indicator inpainted by
 //    Navier–Stokes, > 0.5 inside, and within the convex hull of its visible

@@ -116,5 +116,27 @@ TEST(TwoStepSegmentation, WritesAFarFloorAsNoDepth) {
   std::filesystem::remove_all(dir);
 }
 
+// Behind a removed object the floor continues, unless its ray meets the
+// floor beyond the wall that is seen all around the hole: there the depth
+// is unknown (0), not the floor far behind the wall, which would make the
+// wall look like a dresser's front with the room behind it.
+TEST(TwoStepSegmentation, PlaneFillStopsAtTheWallAroundTheHole) {
+  const PinholeCamera camera{500, 500, 320, 240, 640, 480};
+  const Plane floor{{0, -1, 0}, 1.2};  // 1.2 m below the camera, normal up
+  cv::Mat depth(480, 640, CV_32F, cv::Scalar(3.0f));  // a wall 3 m away
+  for (int v = 0; v < depth.rows; ++v)
+    for (int u = 0; u < depth.cols; ++u) {
+      const double y = (v - 240) / 500.0;  // ray's y at z = 1
+      if (y > 0 && 1.2 / y < 3.0) depth.at<float>(v, u) = float(1.2 / y);  // the floor in front of the wall
+    }
+  cv::Mat mask = cv::Mat::zeros(depth.size(), CV_8U);
+  mask(cv::Rect(300, 250, 40, 30)).setTo(255);  // on the wall, low: its floor ray goes on to 20-60 m
+  mask(cv::Rect(300, 440, 40, 30)).setTo(255);  // on the floor
+  const cv::Mat filled = PlaneFillDepth(depth, mask, camera, floor);
+  EXPECT_EQ(filled.at<float>(265, 320), 0.0f);
+  EXPECT_NEAR(filled.at<float>(455, 320), 1.2 / (215 / 500.0), 1e-4);
+  EXPECT_EQ(filled.at<float>(100, 100), 3.0f);  // outside the mask, untouched
+}
+
 }  // namespace
 }  // namespace spatialpin

@@ -251,6 +251,7 @@ std::string YcbvProposalTable(const fs::path& src) {
 
 std::string SunrgbdTable(const fs::path& src, const fs::path& masks_out) {
   std::vector<ImportedFrame> frames = ImportSunrgbd(src);
+  if (!masks_out.empty()) fs::create_directories(masks_out);
   std::string out =
       "| boxes | frames | objects | objects found | sizes n | in [0.5, 2] % | in [0.75, 1.33] % | in [0.9, 1.11] % | "
       "distances n | in [0.5, 2] % | in [0.75, 1.33] % | in [0.9, 1.11] % | all in [0.75, 1.33] % |\n"
@@ -274,10 +275,13 @@ std::string SunrgbdTable(const fs::path& src, const fs::path& masks_out) {
       }
       Perception(PerceptionOptions{}).Apply(frame);  // rgbd: depth and boxes, no masks
       if (!masks_out.empty()) {
-        std::vector<cv::Mat> masks;
-        for (const auto& [id, m] : frame.masks) masks.push_back(m);
-        WriteRgb(masks_out / fmt::format("{}_{}.png", f.name, from_proposals ? "proposals" : "boxes"),
+        for (const bool occlusion_free : {false, true}) {
+          std::vector<cv::Mat> masks;
+          for (const auto& [id, m] : occlusion_free ? frame.amodal_masks : frame.masks) masks.push_back(m);
+          WriteRgb(masks_out / fmt::format("{}_{}{}.png", f.name, from_proposals ? "proposals" : "boxes",
+                                           occlusion_free ? "_occlusion_free" : ""),
                    DrawNumberedMarks(frame.rgb, masks));
+        }
       }
       const Scene scene = Lift(frame, DepthLiftOptions::Completion::kSupported);
       // Each annotated box's object: its own id, or the nearest unused found

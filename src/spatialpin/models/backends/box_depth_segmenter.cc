@@ -50,9 +50,7 @@ Plane FitSupportPlane(const cv::Mat& depth_m, const PinholeCamera& camera, const
     }
   }
   if (points.size() < 3) throw Error("support plane: fewer than 3 valid depth pixels outside the object boxes");
-  PlaneFitOptions opts = options;
-  opts.orient_toward = Eigen::Vector3d::Zero();
-  return FitPlaneRansac(points, opts).plane;
+  return FitSupportPlaneRansac(points, options).plane;
 }
 
 BoxDepthSegmenter::BoxDepthSegmenter(BoxDepthOptions options) : options_(options) {}

@@ -20,7 +20,8 @@ struct BoxDepthOptions {
 };
 
 // The support plane (camera frame, normal toward the camera) fitted by RANSAC
-// to the valid depth pixels outside `exclude` (the objects' boxes). Throws
+// to the valid depth pixels outside `exclude` (the objects' boxes), chosen
+// among the large planes there by FitSupportPlaneRansac. Throws
 // spatialpin::Error when too few pixels remain or no plane fits.
 Plane FitSupportPlane(const cv::Mat& depth_m, const PinholeCamera& camera, const std::vector<cv::Rect>& exclude,
                       const PlaneFitOptions& options = {}, int stride_px = 4);
