@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <queue>
 
 #include <Eigen/Geometry>
@@ -89,6 +90,33 @@ cv::Mat RefineEdge(const cv::Mat& bgr, const SupportAnalysis& s, const std::vect
     for (int u = roi.x; u < roi.x + roi.width; ++u)
       if (out.at<uchar>(v, u) && !keep[pieces.at<int>(v, u)]) out.at<uchar>(v, u) = 0;
   return out;
+}
+
+// Where component `label` (within `bounds`) comes within `touch_px` of
+// `taken`: the difference of the median depths on either side of the
+// contact, or nothing when they do not touch.
+std::optional<double> ContactStep(const SupportAnalysis& s, int label, const cv::Rect& bounds, const cv::Mat& taken,
+                                  int touch_px) {
+  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * touch_px + 1, 2 * touch_px + 1});
+  const cv::Rect roi = (bounds + cv::Size(4 * touch_px, 4 * touch_px) - cv::Point(2 * touch_px, 2 * touch_px)) &
+                       cv::Rect(0, 0, taken.cols, taken.rows);
+  const cv::Mat piece = s.labels(roi) == label;
+  cv::Mat near_taken, near_piece;
+  cv::dilate(taken(roi), near_taken, disc);
+  cv::dilate(piece, near_piece, disc);
+  std::vector<float> piece_z, taken_z;
+  for (int v = 0; v < roi.height; ++v)
+    for (int u = 0; u < roi.width; ++u) {
+      const float z = s.points.at<cv::Vec3f>(v + roi.y, u + roi.x)[2];
+      if (piece.at<uchar>(v, u) && near_taken.at<uchar>(v, u)) piece_z.push_back(z);
+      if (taken.at<uchar>(v + roi.y, u + roi.x) && near_piece.at<uchar>(v, u)) taken_z.push_back(z);
+    }
+  if (piece_z.empty() || taken_z.empty()) return std::nullopt;
+  const auto median = [](std::vector<float>& z) {
+    std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+    return z[z.size() / 2];
+  };
+  return std::abs(median(piece_z) - median(taken_z));
 }
 
 // A room's walls stand on the floor like furniture, and what stands against
@@ -312,33 +340,51 @@ JointMasks SegmentBoxesJointly(const cv::Mat& bgr, const SupportAnalysis& s, con
         primary = &p;
     std::vector<int> chosen{primary->label};
     cv::Rect bounds = primary->bounds;
-    const float near = primary->Quantile(0.02), far = primary->Quantile(0.98);
+    const float first_near = primary->Quantile(0.02), first_far = primary->Quantile(0.98);
+    float near = first_near, far = first_far;
     // Pieces of the same object cut apart by a thin occluder or a depth hole
     // (a bed's footboard, mattress and headboard): inside the boxes, filling
     // its box better, and no further in depth from the first piece than half
     // the box is wide at that depth (an object is about as deep as wide).
+    // Further back, a piece may still follow on from those taken (a bed seen
+    // from its foot: mattress, then pillows, then headboard): it touches them
+    // with a depth step there within that same margin, and the object's depth
+    // range grows by it.
     const double width_m = s.fx_px > 0 ? b.width * primary->Quantile(0.5) / s.fx_px : 0.0;
     const double tol = std::max(StepTolerance(o, primary->Quantile(0.5)), o.piece_depth_per_width * width_m);
     std::vector<const Part*> rest;
     for (const auto& [l, p] : parts)
       if (l != primary->label) rest.push_back(&p);
     std::sort(rest.begin(), rest.end(), [](const Part* a, const Part* b) { return a->in_box > b->in_box; });
-    for (const Part* p : rest) {
-      const float med = p->Quantile(0.5);
-      if (med < near - tol || med > far + tol) continue;
-      if (double(outside[p->label]) / area[p->label] > 0.5) continue;
-      if (double(p->in_box) / std::max(1, in_boxes[p->label]) < 0.5) continue;
-      const cv::Rect grown = bounds | p->bounds;
-      if (BoxIoU(grown, b) >= BoxIoU(bounds, b)) {
+    candidate[i] = cv::Mat::zeros(h, w, CV_8U);
+    auto take = [&](int label) {
+      chosen.push_back(label);
+      for (int v = b.y; v < b.y + b.height; ++v)
+        for (int u = b.x; u < b.x + b.width; ++u)
+          if (s.labels.at<int>(v, u) == label) candidate[i].at<uchar>(v, u) = 255;
+    };
+    take(primary->label);
+    for (bool grew = true; grew;) {
+      grew = false;
+      for (const Part* p : rest) {
+        if (std::find(chosen.begin(), chosen.end(), p->label) != chosen.end()) continue;
+        const float med = p->Quantile(0.5);
+        if (med < near - tol || med > far + tol) continue;
+        if (double(outside[p->label]) / area[p->label] > 0.5) continue;
+        if (double(p->in_box) / std::max(1, in_boxes[p->label]) < 0.5) continue;
+        if (med < first_near - tol || med > first_far + tol) {
+          const std::optional<double> step = ContactStep(s, p->label, p->bounds, candidate[i], o.piece_touch_px);
+          if (!step || *step > tol) continue;
+        }
+        const cv::Rect grown = bounds | p->bounds;
+        if (BoxIoU(grown, b) < BoxIoU(bounds, b)) continue;
         bounds = grown;
-        chosen.push_back(p->label);
+        take(p->label);
+        near = std::min(near, p->Quantile(0.02));
+        far = std::max(far, p->Quantile(0.98));
+        grew = true;
       }
     }
-    candidate[i] = cv::Mat::zeros(h, w, CV_8U);
-    for (int v = b.y; v < b.y + b.height; ++v)
-      for (int u = b.x; u < b.x + b.width; ++u)
-        if (std::find(chosen.begin(), chosen.end(), s.labels.at<int>(v, u)) != chosen.end())
-          candidate[i].at<uchar>(v, u) = 255;
   }
 
   // Contested pixels go to the object whose uncontested surface is nearest

@@ -32,6 +32,10 @@ struct RgbdOptions {
   // A box's further pieces may lie this many box widths (in metres at the
   // first piece's depth) in front of or behind the first piece.
   double piece_depth_per_width = 0.5;
+  // Further back, a piece joins only where it comes this close to the
+  // pieces taken (it follows on from them, as a bed's pillows and headboard
+  // do from its mattress).
+  int piece_touch_px = 3;
   double coincide_iou = 0.9;   // boxes overlapping this much cannot be told apart
   int close_radius_px = 2;     // closing of each mask (depth holes at edges)
   // Within this many pixels of the depth mask's edge, colour (GrabCut)

@@ -156,5 +156,37 @@ TEST(RgbdSegmenter, APieceBehindTheFirstWithinTheBoxIsTheSameObject) {
     EXPECT_GT(cv::countNonZero(j.masks[0] & (s.ids == piece)), 0.8 * cv::countNonZero(s.ids == piece)) << piece;
 }
 
+// A bed seen from its foot: footboard, then ever higher parts further back
+// (a mattress, pillows, a headboard), each hiding the next one's foot. The
+// last lies beyond half the box's width behind the footboard, but each part
+// follows on from the one before in the image with a small step in depth,
+// so it is the bed's. The same last part floating above the others, with a
+// gap in the image, is not.
+TEST(RgbdSegmenter, PiecesThatFollowOnReachFurtherBackThanOnesThatDoNot) {
+  for (const bool touching : {true, false}) {
+    TabletopScene s;
+    s.items.push_back({{0.0, 0.00, 0.08}, {0.40, 0.02, 0.16}, cv::Scalar(30, 60, 120)});   // 0 footboard
+    s.items.push_back({{0.0, 0.18, 0.105}, {0.40, 0.02, 0.21}, cv::Scalar(30, 60, 120)});  // 1
+    s.items.push_back({{0.0, 0.36, 0.13}, {0.40, 0.02, 0.26}, cv::Scalar(30, 60, 120)});   // 2
+    if (touching)
+      s.items.push_back({{0.0, 0.54, 0.155}, {0.40, 0.02, 0.31}, cv::Scalar(30, 60, 120)});  // 3 standing
+    else
+      s.items.push_back({{0.0, 0.54, 0.32}, {0.40, 0.02, 0.10}, cv::Scalar(30, 60, 120)});   // 3 floating
+    s.Render();
+    const cv::Rect box = cv::boundingRect(s.ids >= 0);
+    const SupportAnalysis a = AnalyzeSupport(s.depth_m, s.camera, std::nullopt, {box});
+    const JointMasks j = SegmentBoxesJointly(s.bgr, a, {{0, box}});
+    ASSERT_EQ(j.errors[0], "");
+    for (int piece : {0, 1, 2})
+      EXPECT_GT(cv::countNonZero(j.masks[0] & (s.ids == piece)), 0.8 * cv::countNonZero(s.ids == piece)) << piece;
+    const int last_px = cv::countNonZero(j.masks[0] & (s.ids == 3)), last_all = cv::countNonZero(s.ids == 3);
+    ASSERT_GT(last_all, 200);
+    if (touching)
+      EXPECT_GT(last_px, 0.8 * last_all);
+    else
+      EXPECT_LT(last_px, 0.05 * last_all);
+  }
+}
+
 }  // namespace
 }  // namespace spatialpin
