@@ -54,12 +54,6 @@ std::vector<std::string> Names(const nlohmann::json& j, const char* key, const s
   return out;
 }
 
-std::string Path(const nlohmann::json& j, const char* key, const std::filesystem::path& base, const std::string& what) {
-  const std::string p = Text(j, key, "", what);
-  if (p.empty() || std::filesystem::path(p).is_absolute() || base.empty()) return p;
-  return (base / p).string();
-}
-
 int RoundUp(int v, int multiple) { return (v + multiple - 1) / multiple * multiple; }
 
 int InputSide(const nlohmann::json& j, const char* key, const std::string& what) {
