@@ -93,19 +93,17 @@ cv::Mat PlaneFillDepth(const cv::Mat& depth_m, const cv::Mat& mask, const Pinhol
   // In a room the floor ends at the walls: where its ray runs on beyond the
   // farthest surface seen around the hole, something nearer (a wall) hides
   // it, and which depth that has is unknown.
+  // Holes this close share their surroundings: one component of the
+  // dilated mask holds a hole and its ring.
   cv::Mat holes;
-  const int n = cv::connectedComponents(mask, holes, 8, CV_32S);
+  const cv::Mat grown = Dilated(mask, kRingPx);
+  const int n = cv::connectedComponents(grown, holes, 8, CV_32S);
   std::vector<std::vector<float>> ring(n);
-  const cv::Mat around = Dilated(mask, kRingPx) & ~mask & (depth_m > 0);
-  cv::Mat nearest_hole, distance;
-  cv::distanceTransform(~mask, distance, nearest_hole, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
-  std::vector<int> hole_of_label(mask.total() + 1, 0);
   for (int v = 0; v < mask.rows; ++v)
-    for (int u = 0; u < mask.cols; ++u)
-      if (mask.at<uchar>(v, u)) hole_of_label[nearest_hole.at<int>(v, u)] = holes.at<int>(v, u);
-  for (int v = 0; v < mask.rows; ++v)
-    for (int u = 0; u < mask.cols; ++u)
-      if (around.at<uchar>(v, u)) ring[hole_of_label[nearest_hole.at<int>(v, u)]].push_back(depth_m.at<float>(v, u));
+    for (int u = 0; u < mask.cols; ++u) {
+      const float z = depth_m.at<float>(v, u);
+      if (grown.at<uchar>(v, u) && !mask.at<uchar>(v, u) && z > 0) ring[holes.at<int>(v, u)].push_back(z);
+    }
   std::vector<float> farthest(n, 0.0f);
   for (int k = 1; k < n; ++k) {
     if (ring[k].empty()) continue;
@@ -124,9 +122,8 @@ cv::Mat PlaneFillDepth(const cv::Mat& depth_m, const cv::Mat& mask, const Pinhol
   return out;
 }
 
-cv::Mat ContinueObjectDepth(const cv::Mat& depth_m, const cv::Mat& mask, const cv::Mat& object_mask,
-                            const PinholeCamera& camera, const Plane& plane) {
-  cv::Mat out = PlaneFillDepth(depth_m, mask, camera, plane);
+cv::Mat ContinueObjectDepth(const cv::Mat& depth_m, const cv::Mat& mask, const cv::Mat& object_mask) {
+  cv::Mat out = depth_m.clone();
   if (cv::countNonZero(object_mask) == 0) return out;
   // Shape continuation: the object's indicator, inpainted, continues its
   // silhouette's edges through the hole.
@@ -223,8 +220,7 @@ TwoStepResult SegmentOcclusionFree(const TwoStepInput& input, const Segmenter& s
       // Behind the removed objects is the table, except where they stood in
       // front of this object: there its shape and depth continue.
       const cv::Mat behind = PlaneFillDepth(input.depth_m, s.inpaint_mask, *input.camera, *result.support_plane);
-      s.inpainted_depth_m =
-          ContinueObjectDepth(behind, occluders, s.occluded_mask, *input.camera, *result.support_plane);
+      s.inpainted_depth_m = ContinueObjectDepth(behind, occluders, s.occluded_mask);
     }
     std::optional<cv::Rect> box = o.box;
     if (box) {

@@ -65,18 +65,18 @@ struct TwoStepResult {
 //    the support plane — what lies behind removed objects is the table or
 //    floor. It is 0 (unknown) when the ray misses the plane or meets it
 //    beyond the farthest surface seen around the hole (above the 90th
-//    percentile of the depths in a 5 px ring, plus 5 %): a wall stands there,
-//    at a depth nobody saw. Used for the background depth.
+//    percentile of the depths in a 5 px ring, plus 5 %; holes within 10 px
+//    of each other share one ring): a wall stands there, at a depth nobody
+//    saw. Used for the background depth and each object's second step.
 //  - ContinueObjectDepth: in the region an object's occluders covered, the
 //    object's silhouette is continued (its 0/1 indicator inpainted by
 //    Navier–Stokes, > 0.5 inside, and within the convex hull of its visible
 //    part, as objects are nearly convex) and those pixels take the depth of the
-//    nearest visible object pixel; the rest of the region is plane-filled.
-//    Used for each object's second step: a plane fill alone would cut the
-//    object at its occluder's edge.
+//    nearest visible object pixel; the rest keeps `depth_m` (plane-filled by
+//    the caller). Used for each object's second step: a plane fill alone
+//    would cut the object at its occluder's edge.
 cv::Mat PlaneFillDepth(const cv::Mat& depth_m, const cv::Mat& mask, const PinholeCamera& camera, const Plane& plane);
-cv::Mat ContinueObjectDepth(const cv::Mat& depth_m, const cv::Mat& mask, const cv::Mat& object_mask,
-                            const PinholeCamera& camera, const Plane& plane);
+cv::Mat ContinueObjectDepth(const cv::Mat& depth_m, const cv::Mat& mask, const cv::Mat& object_mask);
 
 // Runs Eq. 1 for every object. With depth, the support plane is fitted once
 // and given to the segmenter in both steps. An other object is an occluder
