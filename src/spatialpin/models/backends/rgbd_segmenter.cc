@@ -295,6 +295,7 @@ JointMasks SegmentBoxesJointly(const cv::Mat& bgr, const SupportAnalysis& s, con
 
   // Each box's candidate pixels: the components that make its object.
   std::vector<cv::Mat> candidate(n);
+  std::vector<int> first_piece(n, 0);  // label of each box's primary piece (0: none)
   for (std::size_t i = 0; i < n; ++i) {
     if (!out.errors[i].empty()) continue;
     const cv::Rect& b = box[i];
@@ -338,6 +339,7 @@ JointMasks SegmentBoxesJointly(const cv::Mat& bgr, const SupportAnalysis& s, con
     for (const auto& [l, p] : parts)
       if (!primary || p.score > primary->score || (p.score == primary->score && p.in_box > primary->in_box))
         primary = &p;
+    first_piece[i] = primary->label;
     std::vector<int> chosen{primary->label};
     cv::Rect bounds = primary->bounds;
     const float first_near = primary->Quantile(0.02), first_far = primary->Quantile(0.98);
@@ -408,20 +410,35 @@ JointMasks SegmentBoxesJointly(const cv::Mat& bgr, const SupportAnalysis& s, con
           seeded[i] = true;
         }
     }
-  // An object with no pixel of its own (its box inside another's) starts
-  // from its candidate pixel nearest its box centre.
+  // An object with no pixel of its own (its box inside another's, as a night
+  // stand's inside a bed's) starts from all its candidate pixels but those of
+  // another object's first piece (a dark or distant object is often many
+  // small pieces, and a seed in one of them would leave the rest to nobody),
+  // or failing that from its candidate pixel nearest its box centre.
   for (std::size_t i = 0; i < n; ++i) {
     if (candidate[i].empty() || seeded[i]) continue;
+    auto seed = [&](const cv::Point& p) {
+      owner.at<int>(p) = int(i);
+      cost.at<float>(p) = 0;
+      queue.push({0.0f, p.y * w + p.x});
+      seeded[i] = true;
+    };
+    for (int v = box[i].y; v < box[i].y + box[i].height; ++v)
+      for (int u = box[i].x; u < box[i].x + box[i].width; ++u) {
+        if (!candidate[i].at<uchar>(v, u) || owner.at<int>(v, u) >= 0) continue;
+        const int l = s.labels.at<int>(v, u);
+        bool others = false;
+        for (std::size_t j = 0; j < n; ++j) others |= j != i && first_piece[j] == l;
+        if (!others) seed({u, v});
+      }
+    if (seeded[i]) continue;
     const cv::Point2d c(box[i].x + box[i].width / 2.0, box[i].y + box[i].height / 2.0);
     std::vector<cv::Point> pts;
     cv::findNonZero(candidate[i], pts);
     if (pts.empty()) continue;
-    const cv::Point best = *std::min_element(pts.begin(), pts.end(), [&](const cv::Point& a, const cv::Point& b) {
+    seed(*std::min_element(pts.begin(), pts.end(), [&](const cv::Point& a, const cv::Point& b) {
       return std::hypot(a.x - c.x, a.y - c.y) < std::hypot(b.x - c.x, b.y - c.y);
-    });
-    owner.at<int>(best) = int(i);
-    cost.at<float>(best) = 0;
-    queue.push({0.0f, best.y * w + best.x});
+    }));
   }
   while (!queue.empty()) {
     const auto [c, idx] = queue.top();

@@ -188,5 +188,31 @@ TEST(RgbdSegmenter, PiecesThatFollowOnReachFurtherBackThanOnesThatDoNot) {
   }
 }
 
+// A night stand behind a bed's foot, its box inside the bed's box: no pixel
+// is the night stand's alone. Its surface comes in two pieces (a depth hole
+// parts them, as on dark wood far away); it gets both, not only the one
+// nearest its box centre, and the bed gets neither.
+TEST(RgbdSegmenter, AnObjectWhoseBoxIsInsideAnothersGetsAllItsPieces) {
+  TabletopScene s;
+  s.items.push_back({{0.0, 0.00, 0.05}, {0.50, 0.10, 0.10}, cv::Scalar(30, 60, 120)});   // 0 bed's foot
+  s.items.push_back({{0.09, 0.18, 0.07}, {0.05, 0.05, 0.14}, cv::Scalar(40, 40, 90)});   // 1 night stand, left
+  s.items.push_back({{0.17, 0.18, 0.07}, {0.05, 0.05, 0.14}, cv::Scalar(40, 40, 90)});   // 2 night stand, right
+  s.Render();
+  const cv::Rect bed = TabletopScene::Grown(cv::boundingRect(s.ids >= 0), 0.1);
+  const cv::Rect stand = cv::boundingRect((s.ids == 1) | (s.ids == 2));
+  ASSERT_EQ(stand & bed, stand);
+  const JointMasks j =
+      SegmentBoxesJointly(s.bgr, AnalyzeSupport(s.depth_m, s.camera, std::nullopt, {bed, stand}), {{0, bed}, {1, stand}});
+  ASSERT_EQ(j.errors[0], "");
+  ASSERT_EQ(j.errors[1], "");
+  EXPECT_GT(MaskIoU(j.masks[0], s.Mask(0)), 0.9);
+  for (int piece : {1, 2}) {
+    const int all = cv::countNonZero(s.ids == piece);
+    ASSERT_GT(all, 100) << piece;
+    EXPECT_GT(cv::countNonZero(j.masks[1] & (s.ids == piece)), 0.7 * all) << piece;
+    EXPECT_LT(cv::countNonZero(j.masks[0] & (s.ids == piece)), 0.05 * all) << piece;
+  }
+}
+
 }  // namespace
 }  // namespace spatialpin
