@@ -296,11 +296,12 @@ JointMasks SegmentBoxesJointly(const cv::Mat& bgr, const SupportAnalysis& s, con
   // Each box's candidate pixels: the components that make its object.
   std::vector<cv::Mat> candidate(n);
   std::vector<int> first_piece(n, 0);  // label of each box's primary piece (0: none)
+  std::vector<std::map<int, Part>> parts_of(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (!out.errors[i].empty()) continue;
     const cv::Rect& b = box[i];
     int valid = 0, above = 0;
-    std::map<int, Part> parts;
+    std::map<int, Part>& parts = parts_of[i];
     for (int v = b.y; v < b.y + b.height; ++v)
       for (int u = b.x; u < b.x + b.width; ++u) {
         if (s.points.at<cv::Vec3f>(v, u)[2] <= 0) continue;
@@ -340,6 +341,28 @@ JointMasks SegmentBoxesJointly(const cv::Mat& bgr, const SupportAnalysis& s, con
       if (!primary || p.score > primary->score || (p.score == primary->score && p.in_box > primary->in_box))
         primary = &p;
     first_piece[i] = primary->label;
+  }
+  // A box inside another box (a night stand's inside a bed's) whose best
+  // piece is also the outer box's best piece holds a part of the outer object
+  // in front of its own (the bed's foot hiding most of the night stand). Its
+  // object is then its best piece behind that one, when it has one.
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      if (i == j || !first_piece[i] || first_piece[i] != first_piece[j] || box[i] == box[j] ||
+          (box[i] & box[j]) != box[i])
+        continue;
+      const float front_z = parts_of[i].at(first_piece[j]).Quantile(0.5);
+      const Part* behind = nullptr;
+      for (const auto& [l, p] : parts_of[i])
+        if (p.score > 0 && p.Quantile(0.5) > front_z + StepTolerance(o, front_z) && (!behind || p.score > behind->score))
+          behind = &p;
+      if (behind) first_piece[i] = behind->label;
+    }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!first_piece[i]) continue;
+    const cv::Rect& b = box[i];
+    const std::map<int, Part>& parts = parts_of[i];
+    const Part* primary = &parts.at(first_piece[i]);
     std::vector<int> chosen{primary->label};
     cv::Rect bounds = primary->bounds;
     const float first_near = primary->Quantile(0.02), first_far = primary->Quantile(0.98);

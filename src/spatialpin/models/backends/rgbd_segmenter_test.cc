@@ -214,5 +214,35 @@ TEST(RgbdSegmenter, AnObjectWhoseBoxIsInsideAnothersGetsAllItsPieces) {
   }
 }
 
+// A night stand mostly hidden behind the bed's foot, its box (the projection
+// of its 3D box) reaching down behind the foot, its dark face returning depth
+// only in small patches: within its box the foot scores best. The night stand
+// is what lies behind the foot, and the foot stays the bed's.
+TEST(RgbdSegmenter, ABoxInsideAnothersIsNotTheOuterObjectInFrontOfIt) {
+  TabletopScene s;
+  s.items.push_back({{0.15, 0.00, 0.10}, {0.16, 0.10, 0.20}, cv::Scalar(30, 60, 120)});   // 0 bed's foot
+  s.items.push_back({{0.15, 0.20, 0.11}, {0.08, 0.05, 0.22}, cv::Scalar(40, 40, 90)});   // 1 night stand
+  s.Render();
+  TabletopScene alone;  // the night stand alone: its whole projection
+  alone.items.push_back(s.items[1]);
+  alone.Render();
+  for (int v = 0; v < s.depth_m.rows; ++v)
+    for (int u = 0; u < s.depth_m.cols; ++u)
+      if (s.ids.at<int>(v, u) == 1 && (u % 8 == 0 || v % 8 == 0)) s.depth_m.at<float>(v, u) = 0;
+  const cv::Rect bed = TabletopScene::Grown(cv::boundingRect(s.ids >= 0), 0.1);
+  const cv::Rect stand = cv::boundingRect(alone.ids == 0);
+  ASSERT_EQ(stand & bed, stand);
+  ASSERT_GT(cv::countNonZero(s.Mask(0)(stand)), cv::countNonZero(s.Mask(1)));  // the foot fills more of the box
+  RgbdOptions depth_only;  // colour would move the edges of patches this small
+  depth_only.refine_band_px = 0;
+  const JointMasks j = SegmentBoxesJointly(
+      s.bgr, AnalyzeSupport(s.depth_m, s.camera, std::nullopt, {bed, stand}, depth_only), {{0, bed}, {1, stand}}, depth_only);
+  ASSERT_EQ(j.errors[0], "");
+  ASSERT_EQ(j.errors[1], "");
+  EXPECT_GT(cv::countNonZero(j.masks[1] & s.Mask(1)), 0.6 * cv::countNonZero(s.Mask(1)));
+  EXPECT_LT(cv::countNonZero(j.masks[1] & s.Mask(0)), 0.05 * cv::countNonZero(j.masks[1]));
+  EXPECT_GT(MaskIoU(j.masks[0], s.Mask(0)), 0.9);
+}
+
 }  // namespace
 }  // namespace spatialpin
