@@ -90,6 +90,10 @@ struct JointMasks {
 // ends inside the boxes (a neighbour entering a loose box is cut by its edge
 // and continues beyond); a pixel claimed by several boxes goes to the object
 // whose own (uncontested) surface it is nearest to along the surface in 3D.
+// A box inside another box has no pixel of its own: its object starts from
+// all its candidate pieces but the other objects' first pieces, and when its
+// best piece is the outer box's best piece (the outer object in front of
+// it), its object is its best piece behind that one.
 // A box that misses the image, coincides with an earlier box, or holds no
 // valid depth or nothing above the plane fails alone with that reason.
 JointMasks SegmentBoxesJointly(const cv::Mat& bgr, const SupportAnalysis& support, const std::vector<BoxPrompt>& boxes,
