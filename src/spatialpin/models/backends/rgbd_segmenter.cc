@@ -382,13 +382,12 @@ JointMasks SegmentBoxesJointly(const cv::Mat& bgr, const SupportAnalysis& s, con
       if (l != primary->label) rest.push_back(&p);
     std::sort(rest.begin(), rest.end(), [](const Part* a, const Part* b) { return a->in_box > b->in_box; });
     candidate[i] = cv::Mat::zeros(h, w, CV_8U);
-    auto take = [&](int label) {
-      chosen.push_back(label);
-      for (int v = b.y; v < b.y + b.height; ++v)
-        for (int u = b.x; u < b.x + b.width; ++u)
-          if (s.labels.at<int>(v, u) == label) candidate[i].at<uchar>(v, u) = 255;
+    // A piece's pixels in the box lie within its bounds there.
+    auto take = [&](const Part& p) {
+      chosen.push_back(p.label);
+      candidate[i](p.bounds).setTo(255, s.labels(p.bounds) == p.label);
     };
-    take(primary->label);
+    take(*primary);
     for (bool grew = true; grew;) {
       grew = false;
       for (const Part* p : rest) {
@@ -404,7 +403,7 @@ JointMasks SegmentBoxesJointly(const cv::Mat& bgr, const SupportAnalysis& s, con
         const cv::Rect grown = bounds | p->bounds;
         if (BoxIoU(grown, b) < BoxIoU(bounds, b)) continue;
         bounds = grown;
-        take(p->label);
+        take(*p);
         near = std::min(near, p->Quantile(0.02));
         far = std::max(far, p->Quantile(0.98));
         grew = true;
