@@ -225,7 +225,8 @@ TriangleMesh DepthLift(const PinholeCamera& camera, const cv::Mat& mask, const c
     // sight to its centre (a prism, as wide as its front).
     const double back = BackgroundDepthBehind(camera, inner, box, depth_m, points, up, offset, opt);
     const Eigen::Vector3d sight = center / center.z();
-    for (std::size_t i = 0, visible = points.size(); back > 0 && i < visible; ++i)
+    const size_t visible = points.size();
+    for (std::size_t i = 0; back > 0 && i < visible; ++i)
       if (points[i].z() < back) points.push_back(points[i] + (back - points[i].z()) * sight);
     const size_t n = points.size();
     // The sensor saw nothing in front of q when the ray to q meets the
@@ -275,6 +276,9 @@ TriangleMesh DepthLift(const PinholeCamera& camera, const cv::Mat& mask, const c
     for (size_t i = 0; i < n; ++i) {
       const Eigen::Vector3d p = points[i];
       drop(p);
+      // The back reached against a wall is hidden behind the visible front;
+      // mirrored, it would lie in front of that front, which the sensor saw.
+      if (i >= visible) continue;
       const Eigen::Vector3d mirrored = 2.0 * center - p;
       if (!hidden(mirrored)) continue;
       points.push_back(mirrored);

@@ -125,6 +125,23 @@ TEST(DepthLift, ObjectAgainstAWallReachesBackToIt) {
   EXPECT_LT(Extent(DepthLift(free_standing.camera, f.ids == 0, f.depth, Room::Options()), 2), 0.65);
 }
 
+TEST(DepthLift, BackAgainstAWallIsNotMirroredInFrontOfTheObject) {
+  // The night stand against the wall again, with a post standing 1 m in
+  // front of its middle. Mirrored through the centre (on its front), the
+  // back reached at the wall would lie 0.45 m in front of the front, where
+  // the post hides it; the front is what the sensor saw, so it stays 0.45 m
+  // deep.
+  Room room;
+  room.Add(0.6, 0.45, 0.6, {0.2, 0, 2.55});
+  room.Add(8, 0.1, 3, {0, 0, 3.0});
+  room.Add(0.12, 0.12, 1.2, {0.15, 0, 1.55});
+  const RenderResult r = room.Draw();
+  ASSERT_GT(cv::countNonZero(r.ids == 2), 500);
+  const TriangleMesh m = DepthLift(room.camera, r.ids == 0, r.depth, Room::Options());
+  EXPECT_NEAR(Extent(m, 2), 0.45, 0.04);
+  EXPECT_GT(m.Bounds().first.z(), 2.5);
+}
+
 TEST(DepthLift, SilhouetteEndingAboveThePlaneStopsTheDrop) {
   // A round lamp shade on a night stand whose top the camera cannot see: below the
   // shade the stand's front hides everything down to the floor, but the
