@@ -43,8 +43,9 @@ struct DepthLiftOptions {
   // back_reach_per_width of the object's visible width behind its front and
   // makes up back_min_share of its surroundings (a ring back_ring_fraction of
   // the mask's size outside it, above the plane by back_min_height_m, not
-  // nearer than the object) and most of what is seen beyond it. 0 reach:
-  // never.
+  // nearer than the object) and most of what is seen beyond it. Those back
+  // points are not mirrored: the centre lies on the seen front, so a mirrored
+  // back point would lie in front of it. 0 reach: never.
   double back_reach_per_width = 1.0;
   double back_min_share = 0.4;
   double back_min_height_m = 0.05;
