@@ -345,19 +345,22 @@ JointMasks SegmentBoxesJointly(const cv::Mat& bgr, const SupportAnalysis& s, con
   // A box inside another box (a night stand's inside a bed's) whose best
   // piece is also the outer box's best piece holds a part of the outer object
   // in front of its own (the bed's foot hiding most of the night stand). Its
-  // object is then its best piece behind that one, when it has one.
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j) {
-      if (i == j || !first_piece[i] || first_piece[i] != first_piece[j] || box[i] == box[j] ||
-          (box[i] & box[j]) != box[i])
-        continue;
-      const float front_z = parts_of[i].at(first_piece[j]).Quantile(0.5);
-      const Part* behind = nullptr;
-      for (const auto& [l, p] : parts_of[i])
-        if (p.score > 0 && p.Quantile(0.5) > front_z + StepTolerance(o, front_z) && (!behind || p.score > behind->score))
-          behind = &p;
-      if (behind) first_piece[i] = behind->label;
-    }
+  // object is then its best piece behind that one, when it has one. Every
+  // box is judged by the best pieces as they were, whatever order the boxes
+  // come in.
+  const std::vector<int> best_piece = first_piece;
+  for (std::size_t i = 0; i < n; ++i) {
+    bool shared_with_outer = false;
+    for (std::size_t j = 0; j < n && best_piece[i]; ++j)
+      shared_with_outer |= j != i && best_piece[j] == best_piece[i] && box[i] != box[j] && (box[i] & box[j]) == box[i];
+    if (!shared_with_outer) continue;
+    const float front_z = parts_of[i].at(best_piece[i]).Quantile(0.5);
+    const Part* behind = nullptr;
+    for (const auto& [l, p] : parts_of[i])
+      if (p.score > 0 && p.Quantile(0.5) > front_z + StepTolerance(o, front_z) && (!behind || p.score > behind->score))
+        behind = &p;
+    if (behind) first_piece[i] = behind->label;
+  }
   for (std::size_t i = 0; i < n; ++i) {
     if (!first_piece[i]) continue;
     const cv::Rect& b = box[i];
