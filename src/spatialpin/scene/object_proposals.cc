@@ -39,7 +39,7 @@ std::vector<ObjectProposal> ProposeObjects(const cv::Mat& bgr, const cv::Mat& de
     Stats& st = stats[l];
     if (st.area < min_area) continue;
     std::sort(st.heights.begin(), st.heights.end());
-    const double base = st.heights[st.heights.size() / 50], top = st.heights[st.heights.size() - 1 - st.heights.size() / 100];
+    const double base = st.heights[std::min<std::size_t>(st.heights.size() / 50, o.base_pixels)], top = st.heights[st.heights.size() - 1 - st.heights.size() / 100];
     const double depth = st.depth_sum / st.area;
     if (top < o.min_top_m || base > std::max(o.base_m, o.base_rel * depth)) continue;
     if (cv::norm(st.hi - st.lo) > o.max_extent_m * std::sqrt(2.0)) continue;

@@ -17,8 +17,11 @@ struct ProposalOptions {
   double min_top_m = 0.03;            // an object rises at least this high above the plane
   // It stands on the plane: its lowest points are within max(base_m,
   // base_rel × depth) of it (its foot may be hidden behind something nearer).
+  // Its lowest points are its base_pixels lowest (2 % when it has fewer than
+  // 50 × base_pixels): legs are a small share of a bed's or a dresser's pixels.
   double base_m = 0.06;
   double base_rel = 0.03;
+  std::size_t base_pixels = 50;
   double max_extent_m = 3.0;  // wider or taller is the room (a wall), not an object
   double box_margin = 0.075;  // each side of a region's box, as a fraction of its size, before segmenting it
 };

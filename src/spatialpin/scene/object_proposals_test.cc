@@ -41,6 +41,25 @@ TEST(ProposeObjects, AnEmptyTableHasNone) {
   EXPECT_TRUE(ProposeObjects(s.bgr, s.depth_m, s.camera).empty());
 }
 
+// A low bench: a wide top on four thin legs. Its lowest points are the legs'
+// feet, a small share of its pixels; furniture on legs (a bed, a dresser)
+// stands on the floor the same way.
+TEST(ProposeObjects, FindsAnObjectOnThinLegs) {
+  TabletopScene s;
+  const cv::Scalar wood(40, 60, 120);
+  s.items.push_back({{0.0, 0.05, 0.12}, {0.44, 0.30, 0.04}, wood});
+  for (double x : {-0.21, 0.21})
+    for (double y : {-0.09, 0.19}) s.items.push_back({{x, y, 0.05}, {0.012, 0.012, 0.10}, wood});
+  s.Render();
+  cv::Mat legs = cv::Mat::zeros(s.ids.size(), CV_8U);
+  for (int i = 1; i <= 4; ++i) legs |= s.Mask(i);
+  const std::vector<ObjectProposal> p = ProposeObjects(s.bgr, s.depth_m, s.camera);
+  ASSERT_EQ(p.size(), 1u);
+  const cv::Mat truth = s.Mask(0) | legs;
+  EXPECT_GT(cv::countNonZero(p[0].mask & truth), 0.95 * cv::countNonZero(truth));
+  EXPECT_GT(MaskIoU(p[0].mask, truth), 0.8);  // the colour band takes in some of the table between the legs
+}
+
 TEST(DrawNumberedMarks, OutlinesAndNumbersEachRegion) {
   const TabletopScene s = Scene();
   const cv::Mat marked = DrawNumberedMarks(s.bgr, {s.Mask(0), s.Mask(1)});
