@@ -155,8 +155,10 @@ ScaleCalibration CalibrateScale(const TriangleMesh& triangles, Sim3& camera_from
     const double rendered = ContourArcLength(RenderInRoi(roi, mesh, camera_from_object, false).mask);
     if (rendered <= 0 || target <= 0) break;
     double ratio = target / rendered;
-    if (opt.max_scale_ratio > 0)
-      ratio = std::clamp(out.ratio * ratio, 1 / opt.max_scale_ratio, opt.max_scale_ratio) / out.ratio;
+    if (opt.max_scale_ratio > 0) {
+      const double growth = opt.max_scale_growth > 0 ? opt.max_scale_growth : opt.max_scale_ratio;
+      ratio = std::clamp(out.ratio * ratio, 1 / opt.max_scale_ratio, growth) / out.ratio;
+    }
     if (std::abs(ratio - 1.0) <= opt.scale_tolerance) break;
     camera_from_object.scale *= ratio;
     out.ratio *= ratio;

@@ -39,6 +39,9 @@ struct FitOptions {
   // The calibrated scale stays within [1 / max_scale_ratio, max_scale_ratio]
   // of the initial one (0: unbounded).
   double max_scale_ratio = 0;
+  // When positive, the scale grows at most this much (shrinking stays
+  // bounded by max_scale_ratio).
+  double max_scale_growth = 0;
   int roi_px = 160;              // ROI side for the refinement renders
   int refine_hypotheses = 3;
 };

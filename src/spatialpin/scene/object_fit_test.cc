@@ -72,6 +72,26 @@ TEST(ScaleCalibration, RecoversAWrongScaleWithinOnePercent) {
   EXPECT_EQ(CalibrateScale(box.mesh, exact, obs, opt).iterations, 0);
 }
 
+TEST(ScaleCalibration, GrowthAndShrinkHaveTheirOwnBounds) {
+  const PinholeCamera camera = testing::TestCamera();
+  const Primitive box = MakeBox(0.10, 0.06, 0.04);
+  const Sim3 truth(1.0, Rot(30, {1, 1, 0}), {0.02, 0.01, 0.6});
+  const ObjectObservation obs = Observe(box.mesh, truth, camera);
+  FitOptions opt;
+  opt.align_depth = false;
+  opt.max_scale_ratio = 2.0;
+  opt.max_scale_growth = 1.2;
+  Sim3 small = truth;
+  small.scale = 0.6;
+  EXPECT_NEAR(CalibrateScale(box.mesh, small, obs, opt).ratio, 1.2, 1e-9);
+  EXPECT_NEAR(small.scale, 0.72, 1e-9);
+  // Shrinking is bounded by max_scale_ratio alone.
+  Sim3 large = truth;
+  large.scale = 1.6;
+  CalibrateScale(box.mesh, large, obs, opt);
+  EXPECT_NEAR(large.scale, 1.0, 0.015);
+}
+
 TEST(FitObject, PlacesTheCentreBehindTheVisibleSurface) {
   // Eq. 7 alone puts the centre on the front face; depth alignment and the
   // refinement move it to the true centre.

@@ -117,11 +117,18 @@ void ReconstructObject(const Frame& frame, const Scene& scene, const Reconstruct
     // the visible one it grows the hull over the hidden parts. The visible
     // part is measured, though, so growing it more than twofold means the
     // occlusion-free mask took in something else (a wall, a neighbour); on
-    // the real frames an unbounded growth reached 3.6x.
+    // the real frames an unbounded growth reached 3.6x. The hull's render
+    // already covers the visible mask, so growing it to the whole silhouette
+    // scales it by at most sqrt(silhouette area / visible area): an outline
+    // made long by thin parts (a bed's posts, a lamp's stem) is no reason to
+    // grow further (README "Real RGB-D perception").
     if (!masks.visible.empty() && opt.fit.max_scale_iterations > 0) {
       constexpr double kHullMaxScaleRatio = 2.0;
       FitOptions fit = opt.fit;
       if (fit.max_scale_ratio <= 0) fit.max_scale_ratio = kHullMaxScaleRatio;
+      const double area_ratio =
+          double(cv::countNonZero(masks.shape | masks.visible)) / std::max(1, cv::countNonZero(masks.visible));
+      fit.max_scale_growth = std::clamp(std::sqrt(area_ratio), 1.0, fit.max_scale_ratio);
       const ScaleCalibration cal = CalibrateScale(mesh, camera_from_object, obs, fit);
       obj.scale_ratio = cal.ratio;
       obj.scale_iterations = cal.iterations;

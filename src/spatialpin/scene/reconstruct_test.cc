@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "spatialpin/geometry/world_frame.h"
 #include "spatialpin/mesh/mesh_io.h"
@@ -134,6 +135,28 @@ TEST_F(SyntheticFrame, DepthLiftWithoutMeshes) {
 // The paper's ablations: no-fine puts each centre on the visible surface
 // (nearer the camera than the true centre); no-3d boxes the visible points,
 // with no mesh or template search.
+// An occlusion-free mask with thin parts (a bed's posts, a lamp's stem) has
+// a long outline but little more area than the visible mask: the hull grows
+// by at most the square root of the area ratio, not by the outline ratio.
+TEST_F(SyntheticFrame, ThinPartsOfTheSilhouetteDoNotGrowADepthLiftHull) {
+  ReconstructOptions opt;
+  opt.use_given_meshes = false;
+  const Scene plain = ReconstructScene(frame_, opt);
+  cv::Mat& silhouette = frame_.amodal_masks[0];
+  const cv::Rect b = cv::boundingRect(silhouette);
+  for (int k = 1; k <= 2; ++k) {
+    const int x = b.x + k * b.width / 3;
+    cv::line(silhouette, {x, b.y}, {x, std::max(0, b.y - 30)}, 255, 1);
+  }
+  const double area_ratio = double(cv::countNonZero(silhouette)) / cv::countNonZero(frame_.masks[0]);
+  const Scene scene = ReconstructScene(frame_, opt);
+  const SceneObject& o = scene.objects[0];
+  ASSERT_TRUE(o.ok) << o.failure_reason;
+  EXPECT_LE(o.scale_ratio, std::sqrt(area_ratio) + 1e-9);
+  EXPECT_LT(o.scale_ratio, 1.1);
+  EXPECT_LT((o.size_m - plain.objects[0].size_m).norm(), 0.1 * plain.objects[0].size_m.norm());
+}
+
 TEST_F(SyntheticFrame, AblationsReplacePlacementAndReconstruction) {
   ReconstructOptions no_fine;
   no_fine.raycast_placement = false;
