@@ -125,13 +125,13 @@ constexpr double kSlabPerDepth = 0.02;
 constexpr double kMinShareOfLargest = 0.05;
 }  // namespace
 
-PlaneFit FitSupportPlaneRansac(const std::vector<Eigen::Vector3d>& points, const PlaneFitOptions& options,
-                               int max_planes) {
+std::vector<PlaneFit> FitLargePlanes(const std::vector<Eigen::Vector3d>& points, const PlaneFitOptions& options,
+                                     int max_planes, bool stop_at_up_facing) {
   PlaneFitOptions o = options;
   o.orient_toward = Eigen::Vector3d::Zero();
   std::vector<std::size_t> left(points.size());
   for (std::size_t i = 0; i < left.size(); ++i) left[i] = i;
-  std::optional<PlaneFit> largest;
+  std::vector<PlaneFit> planes;
   for (int k = 0; k < std::max(1, max_planes); ++k) {
     std::vector<Eigen::Vector3d> rest;
     for (std::size_t i : left) rest.push_back(points[i]);
@@ -140,23 +140,29 @@ PlaneFit FitSupportPlaneRansac(const std::vector<Eigen::Vector3d>& points, const
     try {
       fit = FitPlaneRansac(rest, o);
     } catch (const Error&) {
-      if (!largest) throw;
+      if (planes.empty()) throw;
       break;
     }
     for (std::size_t& i : fit.inliers) i = left[i];
-    if (largest && fit.inliers.size() < kMinShareOfLargest * largest->inliers.size()) break;
-    if (FacesUpInImage(fit.plane.normal)) return fit;
+    if (!planes.empty() && fit.inliers.size() < kMinShareOfLargest * planes.front().inliers.size()) break;
+    planes.push_back(fit);
+    if (stop_at_up_facing && FacesUpInImage(fit.plane.normal)) break;
     // A depth sensor's noise grows with distance: a far wall is a slab thicker
     // than the inlier band, and its next slab is no new plane.
     const Plane found = fit.plane;
-    if (!largest) largest = std::move(fit);
     std::erase_if(left, [&](std::size_t i) {
       return std::abs(found.SignedDistance(points[i])) <=
              std::max(kSlabBands * options.threshold_m, kSlabPerDepth * std::abs(points[i].z()));
     });
     if (left.size() < 3) break;
   }
-  return *largest;
+  return planes;
+}
+
+PlaneFit FitSupportPlaneRansac(const std::vector<Eigen::Vector3d>& points, const PlaneFitOptions& options,
+                               int max_planes) {
+  std::vector<PlaneFit> planes = FitLargePlanes(points, options, max_planes, true);
+  return FacesUpInImage(planes.back().plane.normal) ? std::move(planes.back()) : std::move(planes.front());
 }
 
 }  // namespace spatialpin

@@ -6,18 +6,46 @@
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
+#include "spatialpin/geometry/plane_fit.h"
+#include "spatialpin/models/backends/box_depth_segmenter.h"
 #include "spatialpin/util/error.h"
 
 namespace spatialpin {
+
+namespace {
+
+// The floor is the lowest large plane facing up; the others above it,
+// parallel to it (a table's top, a bed's), are shelves things stand on too.
+// Without one facing up, the largest plane (a table seen from straight above).
+std::pair<Plane, std::vector<Plane>> FloorAndShelves(const cv::Mat& depth_m, const PinholeCamera& camera,
+                                                     const ProposalOptions& o) {
+  const std::vector<Eigen::Vector3d> points = PlaneFitPoints(depth_m, camera, {}, o.rgbd.plane_stride_px);
+  if (points.size() < 3) throw Error("object proposals: fewer than 3 valid depth pixels");
+  const std::vector<PlaneFit> planes = FitLargePlanes(points, o.rgbd.plane_fit);
+  std::vector<Plane> up;
+  for (const PlaneFit& f : planes)
+    if (FacesUpInImage(f.plane.normal)) up.push_back(f.plane);
+  if (up.empty()) return {planes.front().plane, {}};
+  // Normals face the camera: the offset is the camera's height above each.
+  std::sort(up.begin(), up.end(), [](const Plane& a, const Plane& b) { return a.offset > b.offset; });
+  std::vector<Plane> shelves;
+  for (std::size_t i = 1; i < up.size(); ++i)
+    if (up[i].normal.dot(up.front().normal) >= std::cos(o.shelf_max_tilt_rad)) shelves.push_back(up[i]);
+  return {up.front(), shelves};
+}
+
+}  // namespace
 
 std::vector<ObjectProposal> ProposeObjects(const cv::Mat& bgr, const cv::Mat& depth_m, const PinholeCamera& camera,
                                            const ProposalOptions& o) {
   if (bgr.empty() || bgr.type() != CV_8UC3) throw Error("object proposals: image must be 8-bit BGR");
   if (depth_m.size() != bgr.size()) throw Error("object proposals: depth must have the image's size");
-  const SupportAnalysis s = AnalyzeSupport(depth_m, camera, std::nullopt, {}, o.rgbd);
+  const auto [floor, shelves] = FloorAndShelves(depth_m, camera, o);
+  const SupportAnalysis s = AnalyzeSupport(depth_m, camera, floor, {}, o.rgbd, shelves);
   struct Stats {
     int area = 0;
-    std::vector<float> heights;
+    std::vector<float> heights;  // above the floor
+    std::vector<float> rests;    // above the surface under it: the floor or a shelf
     cv::Vec3f lo{1e9f, 1e9f, 1e9f}, hi{-1e9f, -1e9f, -1e9f};
     double depth_sum = 0;
   };
@@ -28,8 +56,15 @@ std::vector<ObjectProposal> ProposeObjects(const cv::Mat& bgr, const cv::Mat& de
       if (!l) continue;
       Stats& st = stats[l];
       ++st.area;
-      st.heights.push_back(s.height.at<float>(v, u));
+      const float height = s.height.at<float>(v, u);
+      st.heights.push_back(height);
       const cv::Vec3f& p = s.points.at<cv::Vec3f>(v, u);
+      float rest = height;
+      for (const Plane& shelf : s.shelves) {
+        const double above = shelf.SignedDistance({p[0], p[1], p[2]});
+        if (above > -o.standing_band_m) rest = std::min(rest, float(std::max(0.0, above)));
+      }
+      st.rests.push_back(rest);
       for (int k = 0; k < 3; ++k) st.lo[k] = std::min(st.lo[k], p[k]), st.hi[k] = std::max(st.hi[k], p[k]);
       st.depth_sum += p[2];
     }
@@ -39,7 +74,8 @@ std::vector<ObjectProposal> ProposeObjects(const cv::Mat& bgr, const cv::Mat& de
     Stats& st = stats[l];
     if (st.area < min_area) continue;
     std::sort(st.heights.begin(), st.heights.end());
-    const double base = st.heights[std::min<std::size_t>(st.heights.size() / 50, o.base_pixels)], top = st.heights[st.heights.size() - 1 - st.heights.size() / 100];
+    std::sort(st.rests.begin(), st.rests.end());
+    const double base = st.rests[std::min<std::size_t>(st.rests.size() / 50, o.base_pixels)], top = st.heights[st.heights.size() - 1 - st.heights.size() / 100];
     const double depth = st.depth_sum / st.area;
     if (top < o.min_top_m || base > std::max(o.base_m, o.base_rel * depth)) continue;
     if (cv::norm(st.hi - st.lo) > o.max_extent_m * std::sqrt(2.0)) continue;

@@ -22,6 +22,11 @@ struct ProposalOptions {
   double base_m = 0.06;
   double base_rel = 0.03;
   std::size_t base_pixels = 50;
+  // A point this far under a shelf is not on it (the sensor's noise).
+  double standing_band_m = 0.02;
+  // A large plane facing up above the floor, within this of parallel to it,
+  // is a shelf: what stands on it is an object of its own.
+  double shelf_max_tilt_rad = 0.17;
   double max_extent_m = 3.0;  // wider or taller is the room (a wall), not an object
   double box_margin = 0.075;  // each side of a region's box, as a fraction of its size, before segmenting it
 };
@@ -33,8 +38,9 @@ struct ObjectProposal {
 };
 
 // Objects found without boxes on an RGB-D frame: the depth-connected regions
-// standing on the support plane (fitted to the whole frame), numbered left
-// to right by their box. Throws spatialpin::Error when the depth and camera
+// standing on the floor (the lowest large plane facing up) or on a shelf
+// (another one above it: a table's top, a bed's), numbered left to right by
+// their box. Throws spatialpin::Error when the depth and camera
 // disagree with the image or no plane fits.
 std::vector<ObjectProposal> ProposeObjects(const cv::Mat& bgr, const cv::Mat& depth_m, const PinholeCamera& camera,
                                            const ProposalOptions& options = {});

@@ -60,6 +60,29 @@ TEST(ProposeObjects, FindsAnObjectOnThinLegs) {
   EXPECT_GT(MaskIoU(p[0].mask, truth), 0.8);  // the colour band takes in some of the table between the legs
 }
 
+// A low table on the floor with two boxes on it, the floor seen around it:
+// the floor is the lowest plane facing up, the table's top a shelf. The boxes
+// are objects of their own, and the table keeps its top.
+TEST(ProposeObjects, FindsWhatStandsOnATableAndTheTableOnTheFloor) {
+  TabletopScene s;
+  s.items.push_back({{0.0, 0.12, 0.10}, {0.60, 0.40, 0.20}, cv::Scalar(60, 90, 140)});
+  s.items.push_back({{-0.15, 0.12, 0.25}, {0.06, 0.06, 0.10}, cv::Scalar(30, 30, 200)});
+  s.items.push_back({{0.15, 0.14, 0.24}, {0.07, 0.05, 0.08}, cv::Scalar(40, 180, 40)});
+  s.Render();
+  const std::vector<ObjectProposal> p = ProposeObjects(s.bgr, s.depth_m, s.camera);
+  ASSERT_EQ(p.size(), 3u);
+  // Numbered left to right by their boxes' centres: red box, table, green box.
+  const cv::Mat boxes = s.Mask(1) | s.Mask(2);
+  EXPECT_GT(MaskIoU(p[1].mask, s.Mask(0)), 0.95);
+  EXPECT_EQ(cv::countNonZero(p[1].mask & boxes), 0);  // the table takes nothing of what stands on it
+  for (const auto& [k, item] : {std::pair{0, 1}, std::pair{2, 2}}) {
+    EXPECT_EQ(cv::countNonZero(p[k].mask & s.Mask(0)), 0) << k;
+    // The colour band trims the boxes' edges a little.
+    EXPECT_GT(cv::countNonZero(p[k].mask & s.Mask(item)), 0.75 * cv::countNonZero(s.Mask(item))) << k;
+  }
+  EXPECT_NEAR(p[0].top_m, 0.30, 0.01);  // heights are above the floor
+}
+
 TEST(DrawNumberedMarks, OutlinesAndNumbersEachRegion) {
   const TabletopScene s = Scene();
   const cv::Mat marked = DrawNumberedMarks(s.bgr, {s.Mask(0), s.Mask(1)});

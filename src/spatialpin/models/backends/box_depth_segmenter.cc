@@ -33,8 +33,8 @@ struct Component {
 
 }  // namespace
 
-Plane FitSupportPlane(const cv::Mat& depth_m, const PinholeCamera& camera, const std::vector<cv::Rect>& exclude,
-                      const PlaneFitOptions& options, int stride_px) {
+std::vector<Eigen::Vector3d> PlaneFitPoints(const cv::Mat& depth_m, const PinholeCamera& camera,
+                                            const std::vector<cv::Rect>& exclude, int stride_px) {
   if (depth_m.type() != CV_32FC1 || depth_m.cols != camera.width || depth_m.rows != camera.height) {
     throw Error("support plane: depth must be CV_32F of the camera's size");
   }
@@ -49,6 +49,12 @@ Plane FitSupportPlane(const cv::Mat& depth_m, const PinholeCamera& camera, const
       points.push_back(camera.BackProject({double(u), double(v)}, z));
     }
   }
+  return points;
+}
+
+Plane FitSupportPlane(const cv::Mat& depth_m, const PinholeCamera& camera, const std::vector<cv::Rect>& exclude,
+                      const PlaneFitOptions& options, int stride_px) {
+  const std::vector<Eigen::Vector3d> points = PlaneFitPoints(depth_m, camera, exclude, stride_px);
   if (points.size() < 3) throw Error("support plane: fewer than 3 valid depth pixels outside the object boxes");
   return FitSupportPlaneRansac(points, options).plane;
 }

@@ -26,6 +26,11 @@ struct BoxDepthOptions {
 Plane FitSupportPlane(const cv::Mat& depth_m, const PinholeCamera& camera, const std::vector<cv::Rect>& exclude,
                       const PlaneFitOptions& options = {}, int stride_px = 4);
 
+// The camera points those fits sample: every stride_px-th valid depth pixel
+// outside `exclude`. Throws spatialpin::Error on a depth of the wrong size.
+std::vector<Eigen::Vector3d> PlaneFitPoints(const cv::Mat& depth_m, const PinholeCamera& camera,
+                                            const std::vector<cv::Rect>& exclude, int stride_px = 4);
+
 // Classical box + depth segmentation: inside the box, the pixels with valid
 // depth that stand above the support plane, split into depth-connected
 // components; the component whose bounding box best fills the prompt box is

@@ -169,7 +169,8 @@ void RemoveWalls(SupportAnalysis& s, const RgbdOptions& o) {
 }  // namespace
 
 SupportAnalysis AnalyzeSupport(const cv::Mat& depth_m, const PinholeCamera& camera, const std::optional<Plane>& plane,
-                               const std::vector<cv::Rect>& exclude, const RgbdOptions& o) {
+                               const std::vector<cv::Rect>& exclude, const RgbdOptions& o,
+                               const std::vector<Plane>& shelves) {
   if (depth_m.type() != CV_32FC1 || depth_m.cols != camera.width || depth_m.rows != camera.height) {
     throw Error(fmt::format("rgbd: depth must be CV_32F of the camera's {}x{} size", camera.width, camera.height));
   }
@@ -177,6 +178,7 @@ SupportAnalysis AnalyzeSupport(const cv::Mat& depth_m, const PinholeCamera& came
   s.fx_px = camera.fx;
   s.plane = (plane ? *plane : FitSupportPlane(depth_m, camera, exclude, o.plane_fit, o.plane_stride_px))
                 .OrientedToward(Eigen::Vector3d::Zero());
+  for (const Plane& shelf : shelves) s.shelves.push_back(shelf.OrientedToward(Eigen::Vector3d::Zero()));
   const int w = depth_m.cols, h = depth_m.rows;
   s.points = cv::Mat(h, w, CV_32FC3, cv::Scalar::all(0));
   s.height = cv::Mat::zeros(h, w, CV_32F);
@@ -207,16 +209,62 @@ SupportAnalysis AnalyzeSupport(const cv::Mat& depth_m, const PinholeCamera& came
     const Eigen::Vector3d n = (point(u + k, v) - point(u - k, v)).cross(point(u, v + k) - point(u, v - k));
     return n.norm() > 0 && std::abs(n.normalized().dot(s.plane.normal)) > cos_flat;
   };
+  // On a shelf, seen as obliquely as a far table top, neighbours a few pixels
+  // apart differ in depth by more than a step: only the normal counts.
+  auto normal_up = [&](int u, int v) {
+    if (u < k || v < k || u + k >= w || v + k >= h) return false;
+    for (const cv::Point d : {cv::Point(k, 0), cv::Point(-k, 0), cv::Point(0, k), cv::Point(0, -k)})
+      if (!(depth_m.at<float>(v + d.y, u + d.x) > 0)) return false;
+    const Eigen::Vector3d n = (point(u + k, v) - point(u - k, v)).cross(point(u, v + k) - point(u, v - k));
+    return n.norm() > 0 && std::abs(n.normalized().dot(s.plane.normal)) > cos_flat;
+  };
   s.foreground = cv::Mat::zeros(h, w, CV_8U);
+  // Which shelf's surface a pixel lies on (-1: none). What stands on a shelf
+  // is not connected to it; the shelf stays with what holds it up.
+  cv::Mat on_shelf(h, w, CV_8S, cv::Scalar(-1)), in_band(h, w, CV_8S, cv::Scalar(-1)), band_up = cv::Mat::zeros(h, w, CV_8U);
+  auto above_shelf_of = [&](const cv::Point& surface, const cv::Point& q) {
+    const int i = on_shelf.at<int8_t>(surface);
+    if (i < 0 || on_shelf.at<int8_t>(q) >= 0) return false;
+    const double z = depth_m.at<float>(q);
+    return s.shelves[i].SignedDistance(point(q.x, q.y)) > std::max(o.min_height_m, o.min_height_rel * z);
+  };
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
       const float z = depth_m.at<float>(v, u);
       if (!(z > 0) || !std::isfinite(z)) continue;
+      const double tol = std::max(o.min_height_m, o.min_height_rel * z);
+      auto flat_on = [&](double ht) { return ht > 0 && ht < o.flat_height_m && faces_up(u, v); };
       const float ht = s.height.at<float>(v, u);
-      if (ht <= std::max(o.min_height_m, o.min_height_rel * z)) continue;
-      if (ht < o.flat_height_m && faces_up(u, v)) continue;
-      s.foreground.at<uchar>(v, u) = 255;
+      if (ht <= tol || flat_on(ht)) continue;
+      const Eigen::Vector3d p = point(u, v);
+      bool clutter = false;
+      for (std::size_t i = 0; i < s.shelves.size() && !clutter; ++i) {
+        const double above = s.shelves[i].SignedDistance(p);
+        if (std::abs(above) <= tol) {
+          in_band.at<int8_t>(v, u) = int8_t(i);
+          if (normal_up(u, v)) band_up.at<uchar>(v, u) = 255;
+        }
+        else clutter = flat_on(above);
+      }
+      if (!clutter) s.foreground.at<uchar>(v, u) = 255;
     }
+  // A shelf's surface is each connected part of its band that mostly faces
+  // up (with the rims where what stands on it meets it); the side of an
+  // object that merely crosses the shelf's height is not on it.
+  for (std::size_t i = 0; i < s.shelves.size(); ++i) {
+    const cv::Mat band = in_band == int(i);
+    cv::Mat parts, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(band, parts, stats, centroids, 4, CV_32S);
+    std::vector<int> up(n, 0);
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u)
+        if (band_up.at<uchar>(v, u)) ++up[parts.at<int>(v, u)];
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        const int c = parts.at<int>(v, u);
+        if (c > 0 && 2 * up[c] >= stats.at<int>(c, cv::CC_STAT_AREA)) on_shelf.at<int8_t>(v, u) = int8_t(i);
+      }
+  }
   RemoveWalls(s, o);
   // Depth-connected components of the foreground (4-neighbourhood).
   s.labels = cv::Mat::zeros(h, w, CV_32S);
@@ -237,6 +285,7 @@ SupportAnalysis AnalyzeSupport(const cv::Mat& depth_m, const PinholeCamera& came
           if (q.x < 0 || q.y < 0 || q.x >= w || q.y >= h) continue;
           if (!s.foreground.at<uchar>(q) || s.labels.at<int>(q)) continue;
           if (std::abs(depth_m.at<float>(q) - z) >= tol) continue;
+          if (above_shelf_of(p, q) || above_shelf_of(q, p)) continue;
           s.labels.at<int>(q) = label;
           members.push_back(q);
         }
@@ -476,6 +525,7 @@ JointMasks SegmentBoxesJointly(const cv::Mat& bgr, const SupportAnalysis& s, con
       const cv::Point q = p + d;
       if (q.x < 0 || q.y < 0 || q.x >= w || q.y >= h || claims.at<int>(q) < 2) continue;
       if (!candidate[i].at<uchar>(q)) continue;
+      if (s.labels.at<int>(q) != s.labels.at<int>(p)) continue;  // a step off the surface, not along it
       const cv::Vec3b ca = bgr.at<cv::Vec3b>(p), cb = bgr.at<cv::Vec3b>(q);
       const double colour = cv::norm(cv::Vec3d(ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2])) / (255.0 * std::sqrt(3.0));
       const float step = float(cv::norm(s.points.at<cv::Vec3f>(q) - a) + o.colour_step_m * colour);

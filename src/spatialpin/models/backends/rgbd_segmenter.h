@@ -65,16 +65,21 @@ struct SupportAnalysis {
   cv::Mat height;       // CV_32F metres above the plane; 0 where invalid
   cv::Mat foreground;   // CV_8U 255: stands above the plane and is not flat clutter
   cv::Mat labels;       // CV_32S depth-connected components of the foreground, 1..n (0 none)
+  std::vector<Plane> shelves;  // surfaces above the plane that things stand on too (camera frame)
   int components = 0;
   double fx_px = 0;     // the camera's focal length: a box's width in metres at a depth
 };
 
 // Back-projects the depth, fits the support plane when `plane` is absent
 // (RANSAC on the pixels outside `exclude`), and labels what stands on it.
+// A shelf (a table's or a bed's top above the floor) holds things like the
+// plane: what lies flat on it is not foreground, and what stands on it is
+// not connected to its surface, so it is a region of its own; the surface
+// stays with what holds it up.
 // Throws spatialpin::Error when sizes disagree or no plane fits.
 SupportAnalysis AnalyzeSupport(const cv::Mat& depth_m, const PinholeCamera& camera,
                                const std::optional<Plane>& plane, const std::vector<cv::Rect>& exclude,
-                               const RgbdOptions& options = {});
+                               const RgbdOptions& options = {}, const std::vector<Plane>& shelves = {});
 
 struct BoxPrompt {
   int id = 0;
