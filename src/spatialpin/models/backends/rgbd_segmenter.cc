@@ -194,29 +194,27 @@ SupportAnalysis AnalyzeSupport(const cv::Mat& depth_m, const PinholeCamera& came
     const cv::Vec3f& q = s.points.at<cv::Vec3f>(v, u);
     return Eigen::Vector3d(q[0], q[1], q[2]);
   };
-  // Flat clutter faces up: its normal (from points a few pixels apart on one
-  // surface) is the plane's.
+  // A surface faces up when its normal, from the points a few pixels apart,
+  // is the plane's.
   const double cos_flat = std::cos(o.flat_max_tilt_rad);
   const int k = std::max(1, o.normal_step_px);
-  auto faces_up = [&](int u, int v) {
-    if (u < k || v < k || u + k >= w || v + k >= h) return false;
-    const double z = depth_m.at<float>(v, u);
-    const double tol = StepTolerance(o, z);
-    for (const cv::Point d : {cv::Point(k, 0), cv::Point(-k, 0), cv::Point(0, k), cv::Point(0, -k)}) {
-      const float zn = depth_m.at<float>(v + d.y, u + d.x);
-      if (!(zn > 0) || std::abs(zn - z) > tol) return false;
-    }
-    const Eigen::Vector3d n = (point(u + k, v) - point(u - k, v)).cross(point(u, v + k) - point(u, v - k));
-    return n.norm() > 0 && std::abs(n.normalized().dot(s.plane.normal)) > cos_flat;
-  };
-  // On a shelf, seen as obliquely as a far table top, neighbours a few pixels
-  // apart differ in depth by more than a step: only the normal counts.
   auto normal_up = [&](int u, int v) {
     if (u < k || v < k || u + k >= w || v + k >= h) return false;
     for (const cv::Point d : {cv::Point(k, 0), cv::Point(-k, 0), cv::Point(0, k), cv::Point(0, -k)})
       if (!(depth_m.at<float>(v + d.y, u + d.x) > 0)) return false;
     const Eigen::Vector3d n = (point(u + k, v) - point(u - k, v)).cross(point(u, v + k) - point(u, v - k));
     return n.norm() > 0 && std::abs(n.normalized().dot(s.plane.normal)) > cos_flat;
+  };
+  // Flat clutter faces up, with those points on one surface. (A shelf seen
+  // as obliquely as a far table top has neighbours a few pixels apart that
+  // differ in depth by more than a step: there only the normal counts.)
+  auto faces_up = [&](int u, int v) {
+    if (!normal_up(u, v)) return false;
+    const double z = depth_m.at<float>(v, u);
+    const double tol = StepTolerance(o, z);
+    for (const cv::Point d : {cv::Point(k, 0), cv::Point(-k, 0), cv::Point(0, k), cv::Point(0, -k)})
+      if (std::abs(depth_m.at<float>(v + d.y, u + d.x) - z) > tol) return false;
+    return true;
   };
   s.foreground = cv::Mat::zeros(h, w, CV_8U);
   // Which shelf's surface a pixel lies on (-1: none). What stands on a shelf
