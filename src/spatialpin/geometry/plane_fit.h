@@ -58,6 +58,14 @@ PlaneFit FitPlaneRansac(const std::vector<Eigen::Vector3d>& points, const PlaneF
 // points up in the image (camera y is down).
 inline bool FacesUpInImage(const Eigen::Vector3d& camera_facing_normal) { return camera_facing_normal.y() < -0.5; }
 
+// The large planes, fitted one after another on what the earlier ones left
+// as described below (each with at least 5 % of the first one's inliers),
+// in order, normals toward the camera; with stop_at_up_facing, up to the
+// first that faces up in the image. Throws spatialpin::Error like
+// FitPlaneRansac when not even one plane fits.
+std::vector<PlaneFit> FitLargePlanes(const std::vector<Eigen::Vector3d>& points, const PlaneFitOptions& options = {},
+                                     int max_planes = 5, bool stop_at_up_facing = false);
+
 // The plane things stand on, in camera coordinates with the camera at the
 // origin. Indoors several large planes are usual (floor, walls, a table),
 // and a wall often holds more points than the floor in front of it: planes
@@ -68,14 +76,6 @@ inline bool FacesUpInImage(const Eigen::Vector3d& camera_facing_normal) { return
 // under 5 % of the largest one's inliers do not count. Its normal faces
 // the camera and its inliers index `points`.
 // Throws spatialpin::Error like FitPlaneRansac when not even one plane fits.
-// The large planes, fitted one after another on what the earlier ones left
-// (as below; each with at least 5 % of the first one's inliers), in order,
-// normals toward the camera; with stop_at_up_facing, up to the first that
-// faces up in the image. Throws spatialpin::Error like FitPlaneRansac when
-// not even one plane fits.
-std::vector<PlaneFit> FitLargePlanes(const std::vector<Eigen::Vector3d>& points, const PlaneFitOptions& options = {},
-                                     int max_planes = 5, bool stop_at_up_facing = false);
-
 PlaneFit FitSupportPlaneRansac(const std::vector<Eigen::Vector3d>& points, const PlaneFitOptions& options = {},
                                int max_planes = 5);
 

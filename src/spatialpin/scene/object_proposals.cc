@@ -62,7 +62,8 @@ std::vector<ObjectProposal> ProposeObjects(const cv::Mat& bgr, const cv::Mat& de
       float rest = height;
       for (const Plane& shelf : s.shelves) {
         const double above = shelf.SignedDistance({p[0], p[1], p[2]});
-        if (above > -o.standing_band_m) rest = std::min(rest, float(std::max(0.0, above)));
+        if (above > -std::max(o.rgbd.min_height_m, o.rgbd.min_height_rel * p[2]))
+          rest = std::min(rest, float(std::max(0.0, above)));
       }
       st.rests.push_back(rest);
       for (int k = 0; k < 3; ++k) st.lo[k] = std::min(st.lo[k], p[k]), st.hi[k] = std::max(st.hi[k], p[k]);

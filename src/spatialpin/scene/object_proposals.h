@@ -22,10 +22,9 @@ struct ProposalOptions {
   double base_m = 0.06;
   double base_rel = 0.03;
   std::size_t base_pixels = 50;
-  // A point this far under a shelf is not on it (the sensor's noise).
-  double standing_band_m = 0.02;
   // A large plane facing up above the floor, within this of parallel to it,
-  // is a shelf: what stands on it is an object of its own.
+  // is a shelf: what stands on it is an object of its own (a point under it
+  // by more than the plane's band, rgbd.min_height_*, is not on it).
   double shelf_max_tilt_rad = 0.17;
   double max_extent_m = 3.0;  // wider or taller is the room (a wall), not an object
   double box_margin = 0.075;  // each side of a region's box, as a fraction of its size, before segmenting it

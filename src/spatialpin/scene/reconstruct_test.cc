@@ -132,9 +132,6 @@ TEST_F(SyntheticFrame, DepthLiftWithoutMeshes) {
   }
 }
 
-// The paper's ablations: no-fine puts each centre on the visible surface
-// (nearer the camera than the true centre); no-3d boxes the visible points,
-// with no mesh or template search.
 // An occlusion-free mask with thin parts (a bed's posts, a lamp's stem) has
 // a long outline but little more area than the visible mask: the hull grows
 // by at most the square root of the area ratio, not by the outline ratio.
@@ -157,6 +154,9 @@ TEST_F(SyntheticFrame, ThinPartsOfTheSilhouetteDoNotGrowADepthLiftHull) {
   EXPECT_LT((o.size_m - plain.objects[0].size_m).norm(), 0.1 * plain.objects[0].size_m.norm());
 }
 
+// The paper's ablations: no-fine puts each centre on the visible surface
+// (nearer the camera than the true centre); no-3d boxes the visible points,
+// with no mesh or template search.
 TEST_F(SyntheticFrame, AblationsReplacePlacementAndReconstruction) {
   ReconstructOptions no_fine;
   no_fine.raycast_placement = false;

@@ -234,10 +234,9 @@ SupportAnalysis AnalyzeSupport(const cv::Mat& depth_m, const PinholeCamera& came
       auto flat_on = [&](double ht) { return ht > 0 && ht < o.flat_height_m && faces_up(u, v); };
       const float ht = s.height.at<float>(v, u);
       if (ht <= tol || flat_on(ht)) continue;
-      const Eigen::Vector3d p = point(u, v);
       bool clutter = false;
       for (std::size_t i = 0; i < s.shelves.size() && !clutter; ++i) {
-        const double above = s.shelves[i].SignedDistance(p);
+        const double above = s.shelves[i].SignedDistance(point(u, v));
         if (std::abs(above) <= tol) {
           in_band.at<int8_t>(v, u) = int8_t(i);
           if (normal_up(u, v)) band_up.at<uchar>(v, u) = 255;
